@@ -1,0 +1,429 @@
+"""Case configuration: typed dataclasses, YAML loading, ``--set`` overrides, errors that name the key path.
+
+Numbers may be written as arithmetic on the case's ``params`` (``hi: ["4*a", "3*a"]``), so one
+``--set params.a=0.0572`` rescales a whole geometry.
+"""
+from __future__ import annotations
+
+import ast
+import dataclasses
+import difflib
+import math
+import operator
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, Optional
+
+import yaml
+
+from .viscosity import REGISTRY as VISCOSITY_MODELS
+
+
+class ConfigError(ValueError):
+    """A case file or override that cannot be used; the message names the key path."""
+
+
+# ---------------------------------------------------------------- sections
+@dataclass
+class KernelConfig:
+    type: Literal["wendland_c2", "cubic_spline", "quintic_spline"] = "wendland_c2"
+    h_over_dx: float = 2.0
+
+
+@dataclass
+class FluidConfig:
+    c0: float
+    rho0: float = 1000.0
+    p_b: float = 0.0
+
+
+@dataclass
+class Block:
+    lo: list[float]
+    hi: list[float]
+
+
+@dataclass
+class Tank:
+    lo: list[float]
+    hi: list[float]
+    layers: Optional[int] = None  # default: enough to fill the kernel support
+    open_top: bool = True
+
+
+@dataclass
+class GeometryConfig:
+    fluid: list[Block]
+    tank: Optional[Tank] = None
+
+
+@dataclass
+class DomainConfig:
+    lo: Optional[list[float]] = None  # default: bounding box of the geometry, padded
+    hi: Optional[list[float]] = None
+    periodic: Optional[list[bool]] = None
+
+
+@dataclass
+class InitialConfig:
+    type: Literal["rest", "hydrostatic", "taylor_green"] = "rest"
+    U: float = 1.0  # velocity amplitude of analytic fields
+
+
+@dataclass
+class WallsConfig:
+    slip: Literal["no_slip", "free_slip"] = "no_slip"
+
+
+@dataclass
+class DiffusionConfig:
+    type: Literal["none", "molteni", "antuono"] = "none"
+    delta: float = 0.1
+
+
+@dataclass
+class ViscosityConfig:
+    model: str = "none"
+    params: Any = None  # the model's own Params dataclass
+
+
+@dataclass
+class TimeConfig:
+    end: float
+    cfl: float = 0.25
+    viscous_factor: float = 0.125
+    force_factor: float = 0.25
+    dt: Optional[float] = None  # fixed step; default adaptive
+
+
+@dataclass
+class OutputConfig:
+    frame_interval: Optional[float] = None
+    snapshot_interval: Optional[float] = None
+    diagnostics_every: int = 10
+    progress_interval: float = 2.0  # wall seconds between progress lines
+    color_by: Literal["speed", "pressure", "density"] = "speed"
+    color_range: Optional[list[float]] = None
+    image_size: list[int] = field(default_factory=lambda: [800, 600])
+    renderer: Literal["auto", "ggui", "gui"] = "auto"
+
+
+@dataclass
+class ReferenceConfig:
+    U: Optional[float] = None
+    L: Optional[float] = None
+
+
+@dataclass
+class FrontProbe:
+    a: float  # column width: Z = x_front / a, T = t sqrt(2 g / a)
+
+
+@dataclass
+class ProbesConfig:
+    front: Optional[FrontProbe] = None
+
+
+@dataclass
+class CaseConfig:
+    name: str
+    dim: int
+    dx: float
+    fluid: FluidConfig
+    geometry: GeometryConfig
+    time: TimeConfig
+    description: str = ""
+    params: dict[str, float] = field(default_factory=dict)
+    precision: Literal["f32", "f64"] = "f32"
+    arch: Literal["cpu", "gpu"] = "cpu"
+    kernel: KernelConfig = field(default_factory=KernelConfig)
+    gravity: Optional[list[float]] = None
+    domain: DomainConfig = field(default_factory=DomainConfig)
+    initial: InitialConfig = field(default_factory=InitialConfig)
+    walls: WallsConfig = field(default_factory=WallsConfig)
+    density_diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
+    viscosity: ViscosityConfig = field(default_factory=ViscosityConfig)
+    output: OutputConfig = field(default_factory=OutputConfig)
+    reference: ReferenceConfig = field(default_factory=ReferenceConfig)
+    probes: ProbesConfig = field(default_factory=ProbesConfig)
+
+    @property
+    def h(self) -> float:
+        return self.kernel.h_over_dx * self.dx
+
+
+# ---------------------------------------------------------------- expressions
+_BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+           ast.Div: operator.truediv, ast.Pow: operator.pow}
+_FUNCS = {"sqrt": math.sqrt, "sin": math.sin, "cos": math.cos, "exp": math.exp, "tanh": math.tanh}
+
+
+def evaluate(expr: str, names: dict[str, float], path: str) -> float:
+    """Arithmetic on numbers, ``params`` names, ``pi`` and a few functions; nothing else is allowed."""
+    scope = {"pi": math.pi, **names}
+
+    def ev(node):
+        if isinstance(node, ast.Expression):
+            return ev(node.body)
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+            return node.value
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
+            return _BINOPS[type(node.op)](ev(node.left), ev(node.right))
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+            return -ev(node.operand) if isinstance(node.op, ast.USub) else ev(node.operand)
+        if isinstance(node, ast.Name):
+            if node.id not in scope:
+                raise ConfigError(f"{path}: unknown name '{node.id}' in '{expr}'{_suggest(node.id, scope)}")
+            return scope[node.id]
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _FUNCS:
+            return _FUNCS[node.func.id](*[ev(a) for a in node.args])
+        raise ConfigError(f"{path}: '{expr}' is not a number or an arithmetic expression of params")
+
+    try:
+        return float(ev(ast.parse(expr, mode="eval")))
+    except SyntaxError:
+        raise ConfigError(f"{path}: '{expr}' is not a number or an arithmetic expression of params") from None
+    except (ZeroDivisionError, OverflowError, ValueError) as err:
+        raise ConfigError(f"{path}: '{expr}' cannot be evaluated ({err})") from None
+
+
+def _suggest(word: str, choices) -> str:
+    close = difflib.get_close_matches(word, list(choices), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+# ---------------------------------------------------------------- typed conversion
+def _describe(tp) -> str:
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        return "one of " + ", ".join(repr(a) for a in typing.get_args(tp))
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join("null" if a is type(None) else _describe(a) for a in typing.get_args(tp))
+    if origin is list:
+        return f"a list of {_describe(typing.get_args(tp)[0])}"
+    if origin is dict:
+        return "a mapping of names to numbers"
+    if dataclasses.is_dataclass(tp):
+        return "a mapping"
+    return {float: "a number", int: "an integer", bool: "true or false", str: "a string"}.get(tp, str(tp))
+
+
+def convert(tp, value, path: str, names: dict[str, float]):
+    """Turn raw YAML ``value`` into type ``tp``; raise ConfigError naming ``path`` when it does not fit."""
+    origin = typing.get_origin(tp)
+    bad = ConfigError(f"{path}: expected {_describe(tp)}, got {value!r}")
+    if tp is Any:
+        return value
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        inner = [a for a in args if a is not type(None)]
+        return convert(inner[0], value, path, names)
+    if origin is Literal:
+        if value not in typing.get_args(tp):
+            raise ConfigError(f"{path}: expected {_describe(tp)}, got {value!r}{_suggest(str(value), map(str, typing.get_args(tp)))}")
+        return value
+    if origin is list:
+        if not isinstance(value, list):
+            raise bad
+        return [convert(typing.get_args(tp)[0], v, f"{path}.{k}", names) for k, v in enumerate(value)]
+    if origin is dict:
+        if not isinstance(value, dict):
+            raise bad
+        return {str(k): convert(float, v, f"{path}.{k}", names) for k, v in value.items()}
+    if tp is ViscosityConfig:
+        return _viscosity(value, path, names)
+    if dataclasses.is_dataclass(tp):
+        return _dataclass(tp, value, path, names)
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise bad
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad
+        return value
+    if tp is float:
+        if isinstance(value, bool):
+            raise bad
+        if isinstance(value, (int, float)):
+            return float(value)
+        if isinstance(value, str):
+            return evaluate(value, names, path)
+        raise bad
+    if tp is str:
+        if not isinstance(value, str):
+            raise bad
+        return value
+    raise TypeError(f"no conversion for {tp}")
+
+
+def _dataclass(cls, value, path: str, names: dict[str, float]):
+    if value is None:
+        value = {}
+    if not isinstance(value, dict):
+        raise ConfigError(f"{_p(path)}: expected a mapping, got {value!r}")
+    hints = typing.get_type_hints(cls)
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    for key in value:
+        if key not in known:
+            raise ConfigError(f"{_p(path, key)}: unknown key{_suggest(str(key), known)}; "
+                              f"known keys: {', '.join(known)}")
+    kwargs = {}
+    for name, f in known.items():
+        if name in value:
+            kwargs[name] = convert(hints[name], value[name], _p(path, name), names)
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ConfigError(f"{_p(path, name)}: missing required key ({_describe(hints[name])})")
+    return cls(**kwargs)
+
+
+def _viscosity(value, path: str, names: dict[str, float]) -> ViscosityConfig:
+    value = dict(value or {})
+    model = value.pop("model", "none")
+    if model not in VISCOSITY_MODELS:
+        raise ConfigError(f"{path}.model: unknown viscous model {model!r}{_suggest(str(model), VISCOSITY_MODELS)}; "
+                          f"known models: {', '.join(VISCOSITY_MODELS)}")
+    params = _dataclass(VISCOSITY_MODELS[model].Params, value, path, names)
+    return ViscosityConfig(model=model, params=params)
+
+
+def _p(path: str, key: str | None = None) -> str:
+    if key is None:
+        return path or "(top level)"
+    return f"{path}.{key}" if path else str(key)
+
+
+# ---------------------------------------------------------------- overrides, loading, dumping
+def apply_override(raw: dict, assignment: str) -> None:
+    """Apply ``a.b.0.c=VALUE`` (VALUE parsed as YAML) to the raw case mapping in place."""
+    if "=" not in assignment:
+        raise ConfigError(f"--set {assignment}: expected KEY=VALUE, e.g. time.end=0.1")
+    key, text = assignment.split("=", 1)
+    value = yaml.safe_load(text) if text.strip() else None
+    parts = key.strip().split(".")
+    node = raw
+    for depth, part in enumerate(parts):
+        last = depth == len(parts) - 1
+        where = ".".join(parts[:depth + 1])
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise ConfigError(f"--set {key}: '{where}' needs an index below {len(node)}")
+            part = int(part)
+        elif not isinstance(node, dict):
+            raise ConfigError(f"--set {key}: '{'.'.join(parts[:depth])}' is not a mapping")
+        if last:
+            node[part] = value
+        else:
+            if isinstance(node, dict) and node.get(part) is None:
+                node[part] = {}
+            node = node[part]
+
+
+def load_raw(path: str | Path) -> dict:
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such case file")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise ConfigError(f"{path}: malformed YAML: {err}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: a case file must be a mapping of sections")
+    return raw
+
+
+def from_raw(raw: dict) -> CaseConfig:
+    params = raw.get("params") or {}
+    if not isinstance(params, dict):
+        raise ConfigError(f"params: expected a mapping of names to numbers, got {params!r}")
+    names: dict[str, float] = {}
+    for key, value in params.items():  # a param may use the params above it
+        names[str(key)] = convert(float, value, f"params.{key}", names)
+    cfg = _dataclass(CaseConfig, {**raw, "params": names}, "", names)
+    validate(cfg)
+    return cfg
+
+
+def load(path: str | Path, overrides: list[str] = ()) -> CaseConfig:
+    raw = load_raw(path)
+    for assignment in overrides:
+        apply_override(raw, assignment)
+    try:
+        return from_raw(raw)
+    except ConfigError as err:
+        raise ConfigError(f"{path}: {err}") from None
+
+
+def to_dict(cfg: CaseConfig) -> dict:
+    out = dataclasses.asdict(cfg)
+    visc = out.pop("viscosity")
+    out["viscosity"] = {"model": visc["model"], **(visc["params"] or {})}
+    return out
+
+
+def dump(cfg: CaseConfig) -> str:
+    return yaml.safe_dump(to_dict(cfg), sort_keys=False)
+
+
+# ---------------------------------------------------------------- physical sense
+def validate(cfg: CaseConfig) -> None:
+    n = cfg.dim
+    if n not in (2, 3):
+        raise ConfigError(f"dim: expected 2 or 3, got {n}")
+    _positive(cfg.dx, "dx")
+    _positive(cfg.fluid.c0, "fluid.c0")
+    _positive(cfg.fluid.rho0, "fluid.rho0")
+    _positive(cfg.kernel.h_over_dx, "kernel.h_over_dx")
+    _positive(cfg.time.end, "time.end")
+    _positive(cfg.time.cfl, "time.cfl")
+    if cfg.time.dt is not None:
+        _positive(cfg.time.dt, "time.dt")
+    if cfg.output.diagnostics_every < 1:
+        raise ConfigError(f"output.diagnostics_every: expected an integer >= 1, got {cfg.output.diagnostics_every}")
+    for key in ("frame_interval", "snapshot_interval"):
+        if getattr(cfg.output, key) is not None:
+            _positive(getattr(cfg.output, key), f"output.{key}")
+    _length(cfg.gravity, n, "gravity")
+    if not cfg.geometry.fluid:
+        raise ConfigError("geometry.fluid: the case has no fluid block")
+    for k, block in enumerate(cfg.geometry.fluid):
+        _box(block.lo, block.hi, n, f"geometry.fluid.{k}")
+    if cfg.geometry.tank is not None:
+        _box(cfg.geometry.tank.lo, cfg.geometry.tank.hi, n, "geometry.tank")
+    d = cfg.domain
+    for key in ("lo", "hi", "periodic"):
+        _length(getattr(d, key), n, f"domain.{key}")
+    if (d.lo is None) != (d.hi is None):
+        raise ConfigError("domain: give both lo and hi, or neither")
+    if d.periodic and any(d.periodic) and d.lo is None:
+        raise ConfigError("domain.periodic: a periodic axis needs domain.lo and domain.hi")
+    if d.lo is not None:
+        _box(d.lo, d.hi, n, "domain")
+    if cfg.output.color_range is not None and len(cfg.output.color_range) != 2:
+        raise ConfigError(f"output.color_range: expected [low, high], got {cfg.output.color_range}")
+    try:
+        VISCOSITY_MODELS[cfg.viscosity.model].check(cfg.viscosity.params, "viscosity")
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+
+
+def _positive(value: float, path: str) -> None:
+    if not value > 0:
+        raise ConfigError(f"{path}: expected a positive number, got {value}")
+
+
+def _length(vec, n: int, path: str) -> None:
+    if vec is not None and len(vec) != n:
+        raise ConfigError(f"{path}: expected {n} components (dim = {n}), got {len(vec)}")
+
+
+def _box(lo, hi, n: int, path: str) -> None:
+    _length(lo, n, f"{path}.lo")
+    _length(hi, n, f"{path}.hi")
+    for axis in range(n):
+        if not hi[axis] > lo[axis]:
+            raise ConfigError(f"{path}: hi[{axis}] = {hi[axis]} must exceed lo[{axis}] = {lo[axis]}")

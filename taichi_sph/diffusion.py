@@ -1,0 +1,49 @@
+"""delta-SPH density diffusion, added to the continuity equation of fluid particle i:
+
+    D_i = delta h c0 sum_j psi_ij . grad_i W_ij V_j,
+    psi_ij = 2 (rho_j - rho_i) r_ji / r^2                         (Molteni & Colagrossi 2009)
+    psi_ij = 2 (rho_j - rho_i) r_ji / r^2 - (<grad rho>_i^L + <grad rho>_j^L)   (Antuono et al. 2010)
+
+with the renormalised gradient <grad rho>_i^L = L_i^-1 sum_j (rho_j - rho_i) grad_i W_ij V_j,
+L_i = sum_j r_ji (x) grad_i W_ij V_j. With grad_i W_ij = -r_ij F the pair term is
+psi_ij . grad_i W_ij = [2 (rho_j - rho_i) + (<grad rho>_i^L + <grad rho>_j^L) . r_ij] F(r). Fluid pairs only.
+"""
+import taichi as ti
+
+from .particles import FLUID
+
+
+@ti.data_oriented
+class DensityDiffusion:
+    def __init__(self, kind: str, delta: float, h: float, c0: float, particles, grid, kernel):
+        self.coef = delta * h * c0
+        self.renormalised = kind == "antuono"
+        self.p, self.grid, self.kernel = particles, grid, kernel
+        dim, dtype = particles.dim, particles.dtype
+        self.grad_rho = ti.Vector.field(dim, dtype, particles.n) if self.renormalised else None
+        self.Sums = ti.types.struct(L=ti.types.matrix(dim, dim, dtype), g=ti.types.vector(dim, dtype))
+
+    @ti.func
+    def pair(self, i, j, dr, r):
+        psi = 2.0 * (self.p.rho[j] - self.p.rho[i])
+        if ti.static(self.renormalised):
+            psi += (self.grad_rho[i] + self.grad_rho[j]).dot(dr)
+        return self.coef * psi * self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
+
+    @ti.func
+    def _gradient_terms(self, i, j, dr, r, acc: ti.template()):
+        if self.p.kind[j] == FLUID:
+            vf = self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
+            acc.L += dr.outer_product(dr) * vf
+            acc.g -= (self.p.rho[j] - self.p.rho[i]) * dr * vf
+
+    @ti.kernel
+    def renormalised_gradient(self):
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                acc = self.Sums(L=ti.Matrix.zero(self.p.dtype, self.p.dim, self.p.dim), g=self.p.pos[i] * 0.0)
+                self.grid.for_each_neighbor(i, self.p.pos, self._gradient_terms, acc)
+                g = acc.g
+                if ti.abs(acc.L.determinant()) > 1e-3:
+                    g = acc.L.inverse() @ acc.g
+                self.grad_rho[i] = g

@@ -1,0 +1,74 @@
+"""Smoothing kernels W(r, h), dW/dr and F(r) = -(1/r) dW/dr, as Taichi functions.
+
+``grad_a W_ab = -r_ab F(r_ab)`` (PHYSICS.md). Support radius ``R = q_max h``. Normalisation constants:
+- Wendland C2 (Wendland 1995; Dehnen & Aly 2012 form), q_max = 2:
+  ``W = a_n (1 - q/2)^4 (2q + 1)``, a_2 = 7/(4 pi h^2), a_3 = 21/(16 pi h^3).
+- Cubic spline (Monaghan & Lattanzio 1985), q_max = 2: a_2 = 10/(7 pi h^2), a_3 = 1/(pi h^3).
+- Quintic spline (Morris et al. 1997), q_max = 3: ``W = a_n [(3-q)^5 - 6(2-q)^5 + 15(1-q)^5]`` (terms where positive),
+  a_2 = 7/(478 pi h^2), a_3 = 3/(359 pi h^3).
+"""
+import math
+
+import taichi as ti
+
+Q_MAX = {"wendland_c2": 2.0, "cubic_spline": 2.0, "quintic_spline": 3.0}
+_NORM = {
+    "wendland_c2": {2: 7.0 / (4.0 * math.pi), 3: 21.0 / (16.0 * math.pi)},
+    "cubic_spline": {2: 10.0 / (7.0 * math.pi), 3: 1.0 / math.pi},
+    "quintic_spline": {2: 7.0 / (478.0 * math.pi), 3: 3.0 / (359.0 * math.pi)},
+}
+
+
+@ti.data_oriented
+class SmoothingKernel:
+    """One kernel type at fixed dimension and smoothing length (compile-time constants)."""
+
+    def __init__(self, kind: str, dim: int, h: float):
+        if kind not in Q_MAX:
+            raise ValueError(f"unknown kernel {kind!r}; known: {', '.join(Q_MAX)}")
+        self.kind, self.dim, self.h = kind, dim, h
+        self.support = Q_MAX[kind] * h
+        self.norm = _NORM[kind][dim] / h**dim
+
+    @ti.func
+    def W(self, r):
+        q = r / self.h
+        w = 0.0
+        if ti.static(self.kind == "wendland_c2"):
+            if q < 2.0:
+                w = (1.0 - 0.5 * q) ** 4 * (2.0 * q + 1.0)
+        elif ti.static(self.kind == "cubic_spline"):
+            if q < 1.0:
+                w = 1.0 - 1.5 * q**2 + 0.75 * q**3
+            elif q < 2.0:
+                w = 0.25 * (2.0 - q) ** 3
+        else:
+            w = ti.max(3.0 - q, 0.0) ** 5 - 6.0 * ti.max(2.0 - q, 0.0) ** 5 + 15.0 * ti.max(1.0 - q, 0.0) ** 5
+        return self.norm * w
+
+    @ti.func
+    def F(self, r):
+        """F(r) = -(1/r) dW/dr >= 0, finite at r = 0."""
+        q = r / self.h
+        f = 0.0
+        if ti.static(self.kind == "wendland_c2"):
+            if q < 2.0:
+                f = 5.0 * (1.0 - 0.5 * q) ** 3  # dW/dq = -5 q (1 - q/2)^3
+        elif ti.static(self.kind == "cubic_spline"):
+            if q < 1.0:
+                f = 3.0 - 2.25 * q  # dW/dq = -3q + 9/4 q^2
+            elif q < 2.0:
+                f = 0.75 * (2.0 - q) ** 2 / q
+        else:
+            f = (5.0 * ti.max(3.0 - q, 0.0) ** 4 - 30.0 * ti.max(2.0 - q, 0.0) ** 4
+                 + 75.0 * ti.max(1.0 - q, 0.0) ** 4) / ti.max(q, 1e-12)
+        return self.norm * f / self.h**2
+
+    @ti.func
+    def dW(self, r):
+        return -r * self.F(r)
+
+    @ti.func
+    def grad(self, dr, r):
+        """grad_a W_ab for dr = r_a - r_b."""
+        return -dr * self.F(r)

@@ -1,0 +1,149 @@
+"""Cell-linked neighbour search: counting sort by cell + prefix sum, particles reordered by cell.
+
+Cells are at least one support radius wide, so the neighbours of a particle lie in its own and the 3^n adjacent
+cells. On a periodic axis the cell index wraps and the pair distance takes the minimum image.
+The order inside a cell follows the previous particle order, so the sort (and every sum after it) is deterministic.
+"""
+import math
+
+import numpy as np
+import taichi as ti
+
+
+@ti.data_oriented
+class CellGrid:
+    def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float):
+        self.dim, self.n = dim, n_particles
+        self.support = support
+        length = np.asarray(hi, float) - np.asarray(lo, float)
+        ncell = [max(1, int(math.floor(length[d] / support))) for d in range(dim)]
+        self.periodic = tuple(bool(p) for p in periodic)
+        for d in range(dim):
+            if self.periodic[d] and ncell[d] < 3:
+                raise ValueError(f"periodic axis {d}: the domain ({length[d]:g}) must span at least 3 kernel "
+                                 f"supports ({3 * support:g})")
+        self.ncell = tuple(ncell)
+        self.num_cells = int(np.prod(ncell))
+        self.lo = ti.Vector(list(map(float, lo)))
+        self.length = ti.Vector(list(map(float, length)))
+        self.cell_size = ti.Vector([length[d] / ncell[d] for d in range(dim)])
+        self.chunk = max(1, int(math.sqrt(self.num_cells)))
+        self.num_chunks = (self.num_cells + self.chunk - 1) // self.chunk
+
+        self.cell_count = ti.field(ti.i32, self.num_cells)
+        self.cell_start = ti.field(ti.i32, self.num_cells + 1)
+        self.chunk_start = ti.field(ti.i32, self.num_chunks)
+        self.cell_of = ti.field(ti.i32, n_particles)
+        self.slot = ti.field(ti.i32, n_particles)
+        self.order = ti.field(ti.i32, n_particles)  # order[new index] = old index
+        self.escaped = ti.field(ti.i32, ())  # first particle found outside a non-periodic side, or -1
+
+    # ------------------------------------------------------------ cells
+    @ti.func
+    def cell_coord(self, x):
+        c = ti.cast(ti.floor((x - self.lo) / self.cell_size), ti.i32)
+        for d in ti.static(range(self.dim)):
+            c[d] = ti.min(ti.max(c[d], 0), self.ncell[d] - 1)
+        return c
+
+    @ti.func
+    def cell_index(self, c):
+        idx = c[self.dim - 1]
+        for d in ti.static(range(self.dim - 2, -1, -1)):
+            idx = idx * self.ncell[d] + c[d]
+        return idx
+
+    @ti.func
+    def wrap(self, x):
+        """Periodic axes: bring x back into [lo, lo + length)."""
+        for d in ti.static(range(self.dim)):
+            if ti.static(self.periodic[d]):
+                x[d] = self.lo[d] + (x[d] - self.lo[d]) - self.length[d] * ti.floor((x[d] - self.lo[d]) / self.length[d])
+        return x
+
+    @ti.func
+    def separation(self, xi, xj):
+        """r_ij = x_i - x_j, minimum image on periodic axes."""
+        dr = xi - xj
+        for d in ti.static(range(self.dim)):
+            if ti.static(self.periodic[d]):
+                dr[d] -= self.length[d] * ti.round(dr[d] / self.length[d])
+        return dr
+
+    # ------------------------------------------------------------ sort
+    @ti.kernel
+    def _count(self, pos: ti.template()):
+        for c in self.cell_count:
+            self.cell_count[c] = 0
+        self.escaped[None] = -1
+        for i in pos:
+            x = pos[i]
+            for d in ti.static(range(self.dim)):
+                if ti.static(not self.periodic[d]):
+                    if not (x[d] >= self.lo[d] and x[d] < self.lo[d] + self.length[d]):
+                        ti.atomic_max(self.escaped[None], i)
+            c = self.cell_index(self.cell_coord(x))
+            self.cell_of[i] = c
+            self.slot[i] = ti.atomic_add(self.cell_count[c], 1)
+
+    @ti.kernel
+    def _prefix_sum(self):
+        # exclusive scan in three passes: chunk totals, serial scan over chunks, scan inside each chunk
+        for b in range(self.num_chunks):
+            s = 0
+            for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_cells)):
+                s += self.cell_count[c]
+            self.chunk_start[b] = s
+        self.cell_start[self.num_cells] = 0  # running total
+        ti.loop_config(serialize=True)
+        for b in range(self.num_chunks):
+            total = self.cell_start[self.num_cells]
+            self.cell_start[self.num_cells] = total + self.chunk_start[b]
+            self.chunk_start[b] = total
+        for b in range(self.num_chunks):
+            s = self.chunk_start[b]
+            for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_cells)):
+                self.cell_start[c] = s
+                s += self.cell_count[c]
+
+    @ti.kernel
+    def _scatter(self):
+        for i in self.cell_of:
+            self.order[self.cell_start[self.cell_of[i]] + self.slot[i]] = i
+        for c in self.cell_count:  # insertion sort by old index: a deterministic order inside each cell
+            a, b = self.cell_start[c], self.cell_start[c + 1]
+            for k in range(a + 1, b):
+                key = self.order[k]
+                m = k - 1
+                while m >= a and self.order[m] > key:
+                    self.order[m + 1] = self.order[m]
+                    m -= 1
+                self.order[m + 1] = key
+
+    def build(self, pos) -> None:
+        """Bin particles into cells; afterwards ``order`` maps each new index to its old one."""
+        self._count(pos)
+        self._prefix_sum()
+        self._scatter()
+
+    # ------------------------------------------------------------ pair loop
+    @ti.func
+    def for_each_neighbor(self, i, pos: ti.template(), body: ti.template(), acc: ti.template()):
+        """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell)."""
+        xi = pos[i]
+        ci = self.cell_coord(xi)
+        for off in ti.static(ti.grouped(ti.ndrange(*([(-1, 2)] * self.dim)))):
+            cj = ci + off
+            inside = True
+            for d in ti.static(range(self.dim)):
+                if ti.static(self.periodic[d]):
+                    cj[d] = (cj[d] + self.ncell[d]) % self.ncell[d]
+                elif cj[d] < 0 or cj[d] >= self.ncell[d]:
+                    inside = False
+            if inside:
+                c = self.cell_index(cj)
+                for j in range(self.cell_start[c], self.cell_start[c + 1]):
+                    dr = self.separation(xi, pos[j])
+                    r2 = dr.norm_sqr()
+                    if r2 < self.support**2 and j != i:
+                        body(i, j, dr, ti.sqrt(r2), acc)

@@ -1,0 +1,71 @@
+"""The run folder: config.yaml, diagnostics.csv, frames/, snapshots/, front.csv, metrics.json.
+
+An existing, non-empty folder is never overwritten: the run goes to the next free ``NAME.1``, ``NAME.2``, ...
+unless ``overwrite`` is asked for.
+"""
+import csv
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+
+def unique_folder(path: Path, overwrite: bool = False) -> Path:
+    path = Path(path)
+    if path.exists() and any(path.iterdir()):
+        if overwrite:
+            shutil.rmtree(path)
+        else:
+            k = 1
+            while Path(f"{path}.{k}").exists():
+                k += 1
+            new = Path(f"{path}.{k}")
+            print(f"[taichi-sph] {path} exists and is not empty: writing to {new} (use --overwrite to replace it)")
+            path = new
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+class CsvLog:
+    """Rows of a dict, header from the first row, flushed as written so a crash loses nothing."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        self._file = None
+        self._writer = None
+
+    def write(self, row: dict) -> None:
+        if self._writer is None:
+            self._file = open(self.path, "w", newline="")
+            self._writer = csv.DictWriter(self._file, fieldnames=list(row))
+            self._writer.writeheader()
+        self._writer.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
+        self._file.flush()
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.close()
+
+
+def write_snapshot(path: Path, state: dict, pressure: np.ndarray, t: float, step: int) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(path, **state, p=pressure, t=t, step=step)
+
+
+def write_metrics(path: Path, metrics: dict) -> None:
+    path.write_text(json.dumps(metrics, indent=2, sort_keys=False))
+
+
+def read_csv(path: Path) -> dict:
+    """Columns of a CSV written by CsvLog (or a reference file with a '#' comment line) as float arrays."""
+    lines = [ln for ln in Path(path).read_text().splitlines() if ln and not ln.startswith("#")]
+    header = lines[0].split(",")
+    rows = [ln.split(",") for ln in lines[1:]]
+    out = {}
+    for k, name in enumerate(header):
+        try:
+            out[name] = np.array([float(r[k]) for r in rows])
+        except ValueError:
+            out[name] = np.array([r[k] for r in rows])
+    return out

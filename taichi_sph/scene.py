@@ -1,0 +1,121 @@
+"""Scene: particles and initial fields, as numpy arrays, built from a validated case.
+
+Geometry primitives: fluid blocks filled on a lattice of spacing dx (particle centres at lo + (k + 1/2) dx) and a
+tank whose walls are ``layers`` lattice rows of dummy particles outside its box. Named initial fields:
+``rest``, ``hydrostatic`` (p = p_b + rho0 |g| (y_top - y) in each block) and ``taylor_green``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import CaseConfig, ConfigError
+from .kernels import Q_MAX
+from .particles import FLUID, WALL
+
+
+@dataclass
+class Scene:
+    pos: np.ndarray
+    vel: np.ndarray
+    rho: np.ndarray
+    mass: np.ndarray
+    kind: np.ndarray
+    lo: np.ndarray  # neighbour-grid domain
+    hi: np.ndarray
+    periodic: tuple
+
+    @property
+    def n_fluid(self) -> int:
+        return int(np.sum(self.kind == FLUID))
+
+    @property
+    def n_wall(self) -> int:
+        return int(np.sum(self.kind == WALL))
+
+    def state(self) -> dict:
+        return {"pos": self.pos, "vel": self.vel, "rho": self.rho, "mass": self.mass, "kind": self.kind}
+
+
+def lattice(lo, hi, dx: float) -> np.ndarray:
+    """Cell-centred lattice points filling the box [lo, hi]."""
+    counts = [max(1, int(round((h - l) / dx))) for l, h in zip(lo, hi)]
+    axes = [l + (np.arange(c) + 0.5) * dx for l, c in zip(lo, counts)]
+    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(lo))
+
+
+def wall_layers(cfg: CaseConfig) -> int:
+    tank = cfg.geometry.tank
+    return tank.layers if tank.layers is not None else int(math.ceil(Q_MAX[cfg.kernel.type] * cfg.h / cfg.dx - 1e-9))
+
+
+def tank_walls(cfg: CaseConfig) -> np.ndarray:
+    tank, dx = cfg.geometry.tank, cfg.dx
+    pad = wall_layers(cfg) * dx
+    lo = np.asarray(tank.lo) - pad
+    hi = np.asarray(tank.hi) + pad
+    if tank.open_top:
+        hi[1] = tank.hi[1]
+    pts = lattice(lo, hi, dx)
+    inside = np.all((pts > np.asarray(tank.lo)) & (pts < np.asarray(tank.hi)), axis=1)
+    return pts[~inside]
+
+
+def build(cfg: CaseConfig) -> Scene:
+    n, dx, rho0 = cfg.dim, cfg.dx, cfg.fluid.rho0
+    blocks = [lattice(b.lo, b.hi, dx) for b in cfg.geometry.fluid]
+    fluid = np.concatenate(blocks)
+    tops = np.concatenate([np.full(len(p), b.hi[1]) for p, b in zip(blocks, cfg.geometry.fluid)])
+    walls = tank_walls(cfg) if cfg.geometry.tank is not None else np.zeros((0, n))
+    if cfg.geometry.tank is not None:
+        t = cfg.geometry.tank
+        outside = ~np.all((fluid > np.asarray(t.lo)) & (fluid < np.asarray(t.hi)), axis=1)
+        if outside.any():
+            k = int(np.argmax(outside))
+            raise ConfigError(f"geometry.fluid: particle at {fluid[k].tolist()} lies outside geometry.tank")
+    lo, hi, periodic = _domain(cfg, np.concatenate([fluid, walls]))
+    if np.any(fluid < lo) or np.any(fluid >= hi):
+        raise ConfigError("geometry.fluid: a fluid block lies outside the domain")
+
+    p, vel = _initial(cfg, fluid, tops, lo, hi)
+    rho_f = rho0 + (p - cfg.fluid.p_b) / cfg.fluid.c0**2
+    pos = np.concatenate([fluid, walls])
+    rho = np.concatenate([rho_f, np.full(len(walls), rho0)])
+    vel = np.concatenate([vel, np.zeros_like(walls)])
+    kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.int8)
+    return Scene(pos=pos, vel=vel, rho=rho, mass=rho * dx**n, kind=kind, lo=lo, hi=hi, periodic=periodic)
+
+
+def _domain(cfg: CaseConfig, pts: np.ndarray):
+    n = cfg.dim
+    periodic = tuple(cfg.domain.periodic or [False] * n)
+    if cfg.domain.lo is not None:
+        return np.asarray(cfg.domain.lo, float), np.asarray(cfg.domain.hi, float), periodic
+    support = Q_MAX[cfg.kernel.type] * cfg.h
+    lo = pts.min(axis=0) - support
+    hi = pts.max(axis=0) + support
+    tank = cfg.geometry.tank
+    if tank is not None and tank.open_top:  # room above an open tank for splashes
+        hi[1] += tank.hi[1] - tank.lo[1]
+    return lo, hi, periodic
+
+
+def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
+    init, rho0, p_b = cfg.initial, cfg.fluid.rho0, cfg.fluid.p_b
+    vel = np.zeros_like(x)
+    p = np.full(len(x), p_b)
+    if init.type == "hydrostatic":
+        if cfg.gravity is None:
+            raise ConfigError("initial.type: 'hydrostatic' needs gravity")
+        p = p_b + rho0 * abs(cfg.gravity[1]) * (tops - x[:, 1])
+    elif init.type == "taylor_green":
+        if cfg.dim != 2:
+            raise ConfigError("initial.type: 'taylor_green' is 2-D")
+        k = 2.0 * math.pi / (hi[0] - lo[0])
+        X, Y = x[:, 0] - lo[0], x[:, 1] - lo[1]
+        vel[:, 0] = -init.U * np.cos(k * X) * np.sin(k * Y)
+        vel[:, 1] = init.U * np.sin(k * X) * np.cos(k * Y)
+        p = p_b - 0.25 * rho0 * init.U**2 * (np.cos(2 * k * X) + np.cos(2 * k * Y))
+    return p, vel

@@ -1,0 +1,237 @@
+"""Weakly-compressible SPH solver: the step, its neighbour passes and the time integrator.
+
+Equations (PHYSICS.md), for fluid particle a:
+    drho_a/dt = rho_a sum_b V_b v_ab . grad_a W_ab  [+ delta-SPH diffusion]
+    dv_a/dt   = -sum_b m_b (p_a / rho_a^2 + p_b / rho_b^2) grad_a W_ab + a_visc_a + g
+Integrator: kick-drift-kick leapfrog (velocity Verlet), second order and symplectic for the conservative part:
+    v^(n+1/2) = v^n + dt/2 a^n,  rho^(n+1/2) = rho^n + dt/2 drho^n,  x^(n+1) = x^n + dt v^(n+1/2),
+    rho^(n+1) = rho^(n+1/2) + dt/2 drho(x^(n+1), v^(n+1/2)),  v^(n+1) = v^(n+1/2) + dt/2 a(x^(n+1), rho^(n+1)).
+Time step: dt = min(C_cfl h / (c0 + |v|max), C_visc h^2 / nu, C_force sqrt(h / |a|max)).
+Only the features a scene asks for are compiled in (``ti.static``) and allocated.
+"""
+
+import math
+
+import numpy as np
+import taichi as ti
+
+from .diffusion import DensityDiffusion
+from .eos import StateEquation
+from .kernels import SmoothingKernel
+from .neighbors import CellGrid
+from .particles import FLUID, WALL, Particles
+from .viscosity import REGISTRY, Context
+from .walls import AdamiWalls
+
+
+@ti.data_oriented
+class Solver:
+    def __init__(self, cfg, scene):
+        dtype = ti.f64 if cfg.precision == "f64" else ti.f32
+        self.dim, self.h, self.c0 = cfg.dim, cfg.h, cfg.fluid.c0
+        self.time_cfg = cfg.time
+        n = len(scene.pos)
+        self.p = Particles(n, cfg.dim, dtype)
+        self.p.load(scene.state())
+        self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
+        self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support)
+        self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
+        g = cfg.gravity
+        self.gravity = ti.Vector(list(map(float, g))) if g is not None and any(g) else None
+        self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
+                                cfg.walls.slip == "no_slip") if scene.n_wall else None
+        dd = cfg.density_diffusion
+        self.diffusion = DensityDiffusion(dd.type, dd.delta, cfg.h, cfg.fluid.c0, self.p, self.grid,
+                                          self.kernel) if dd.type != "none" else None
+        model = REGISTRY[cfg.viscosity.model]
+        ctx = Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
+        self.effective = model.effective(cfg.viscosity.params, ctx)
+        self.viscosity = model.Model(cfg.viscosity.params, ctx, self.kernel, self.p) if model.Model else None
+        # compile-time switches
+        self.has_gravity = self.gravity is not None
+        self.has_diffusion = self.diffusion is not None
+        self.has_viscosity = self.viscosity is not None
+        self.wall_friction = self.walls is not None and self.walls.no_slip
+
+        self.extremes = ti.field(dtype, 2)  # max |v|, max |a| over fluid
+        self.power = ti.field(ti.f64, ())  # viscous dissipation power sum_a m_a v_a . a_visc_a
+        self.dissipated = ti.field(ti.f64, ())  # its time integral
+        self.sums = ti.field(ti.f64, 5)  # E_kin, E_pot, E_int, max |v|, max |rho - rho0| / rho0
+        self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
+                                     p_i=dtype)
+        self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
+        self.dt0 = None
+        self._rates()
+
+    # ------------------------------------------------------------ pair terms
+    @ti.func
+    def _continuity(self, i, j, dr, r, acc: ti.template()):
+        # V_j v_ij . grad_i W_ij; a wall contributes its prescribed velocity (stored in vel)
+        acc += self.p.mass[j] / self.p.rho[j] * (self.p.vel[i] - self.p.vel[j]).dot(self.kernel.grad(dr, r))
+        if ti.static(self.has_diffusion):
+            if self.p.kind[j] == FLUID:
+                acc += self.diffusion.pair(i, j, dr, r) / self.p.rho[i]
+
+    @ti.func
+    def _momentum(self, i, j, dr, r, acc: ti.template()):
+        grad = self.kernel.grad(dr, r)
+        rho_j = self.p.rho[j]
+        acc.a -= self.p.mass[j] * (acc.p_i + self.eos.pressure(rho_j) / rho_j**2) * grad
+        if ti.static(self.has_viscosity):
+            if self.p.kind[j] == FLUID:
+                acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.p.vel[j])
+            elif ti.static(self.wall_friction):
+                acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.walls.viscous_velocity(j))
+
+    # ------------------------------------------------------------ passes
+    @ti.kernel
+    def _density_pass(self):
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                div = ti.cast(0.0, self.p.dtype)
+                self.grid.for_each_neighbor(i, self.p.pos, self._continuity, div)
+                self.p.drho[i] = self.p.rho[i] * div
+
+    @ti.kernel
+    def _force_pass(self):
+        self.power[None] = 0.0
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                rho_i = self.p.rho[i]
+                zero = self.p.pos[i] * 0.0
+                acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i) / rho_i**2)
+                self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
+                a = acc.a + acc.visc
+                if ti.static(self.has_gravity):
+                    a += self.gravity
+                self.p.acc[i] = a
+                if ti.static(self.has_viscosity):
+                    self.power[None] += ti.cast(self.p.mass[i] * self.p.vel[i].dot(acc.visc), ti.f64)
+
+    # ------------------------------------------------------------ integrator
+    @ti.kernel
+    def _kick_drift(self, dt: float):
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                self.p.vel[i] += 0.5 * dt * self.p.acc[i]
+                self.p.rho[i] += 0.5 * dt * self.p.drho[i]
+                self.p.pos[i] = self.grid.wrap(self.p.pos[i] + dt * self.p.vel[i])
+
+    @ti.kernel
+    def _kick_density(self, dt: float):
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                self.p.rho[i] += 0.5 * dt * self.p.drho[i]
+
+    @ti.kernel
+    def _kick_velocity(self, dt: float):
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                self.p.vel[i] += 0.5 * dt * self.p.acc[i]
+        self.dissipated[None] += dt * self.power[None]
+
+    def _sort(self):
+        self.grid.build(self.p.pos)
+        self.p.reorder(self.grid.order)
+
+    def _rates(self, dt=None):
+        """Neighbour search and the passes at the new positions; with dt, the two half kicks around the forces."""
+        self._sort()
+        if self.diffusion is not None and self.diffusion.renormalised:
+            self.diffusion.renormalised_gradient()
+        self._density_pass()
+        if dt is not None:
+            self._kick_density(dt)
+        if self.walls is not None:
+            self.walls.extrapolate()
+        self._force_pass()
+
+    def step(self, max_dt: float = math.inf) -> float:
+        dt = min(self.time_step(), max_dt)
+        self._kick_drift(dt)
+        self._rates(dt)
+        self._kick_velocity(dt)
+        self.t += dt
+        self.steps += 1
+        return dt
+
+    # ------------------------------------------------------------ time step
+    @ti.kernel
+    def _extremes(self):
+        self.extremes[0] = 0.0
+        self.extremes[1] = 0.0
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                ti.atomic_max(self.extremes[0], self.p.vel[i].norm())
+                ti.atomic_max(self.extremes[1], self.p.acc[i].norm())
+
+    def time_step(self) -> float:
+        if self.time_cfg.dt is not None:
+            self.dt, self.dt_limit = self.time_cfg.dt, "fixed"
+            return self.dt
+        self._extremes()
+        vmax, amax = (float(x) for x in self.extremes.to_numpy())
+        tc = self.time_cfg
+        limits = {"cfl": tc.cfl * self.h / (self.c0 + vmax)}
+        if self.effective is not None and self.effective.nu > 0:
+            limits["viscous"] = tc.viscous_factor * self.h**2 / self.effective.nu
+        if amax > 0:
+            limits["force"] = tc.force_factor * math.sqrt(self.h / amax)
+        self.dt_limit = min(limits, key=limits.get)
+        self.dt = limits[self.dt_limit]
+        if self.dt0 is None:
+            self.dt0 = self.dt
+        return self.dt
+
+    # ------------------------------------------------------------ diagnostics
+    @ti.kernel
+    def _reduce(self):
+        for k in ti.static(range(5)):
+            self.sums[k] = 0.0
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                m = ti.cast(self.p.mass[i], ti.f64)
+                v = ti.cast(self.p.vel[i], ti.f64)
+                rho = ti.cast(self.p.rho[i], ti.f64)
+                self.sums[0] += 0.5 * m * v.norm_sqr()
+                if ti.static(self.has_gravity):
+                    self.sums[1] -= m * ti.cast(self.gravity, ti.f64).dot(ti.cast(self.p.pos[i], ti.f64))
+                self.sums[2] += m * self.eos.internal_energy(rho)
+                ti.atomic_max(self.sums[3], v.norm())
+                ti.atomic_max(self.sums[4], ti.abs(rho - self.eos.rho0) / self.eos.rho0)
+
+    def diagnostics(self) -> dict:
+        self._reduce()
+        kin, pot, internal, vmax, drho = (float(x) for x in self.sums.to_numpy())
+        return {"t": self.t, "step": self.steps, "dt": self.dt, "dt_limit": self.dt_limit,
+                "kinetic": kin, "potential": pot, "internal": internal,
+                "dissipation_power": float(self.power[None]), "dissipated": float(self.dissipated[None]),
+                "max_speed": vmax, "max_density_deviation": drho}
+
+    def pressure(self, rho: np.ndarray) -> np.ndarray:
+        return self.eos.c0**2 * (rho - self.eos.rho0) + self.eos.p_b
+
+    def health(self):
+        """None when the state is usable, else a message naming the first bad particle and quantity."""
+        escaped = int(self.grid.escaped[None])
+        state = self.p.state()
+        for name in ("pos", "vel", "rho"):
+            bad = ~np.isfinite(state[name].reshape(len(state[name]), -1)).all(axis=1)
+            if bad.any():
+                k = int(np.argmax(bad))
+                return f"{name} of particle {k} is not finite ({state[name][k]}) at t = {self.t:.6g}"
+        if escaped >= 0:
+            return (f"particle {escaped} left the domain at position {state['pos'][escaped]} "
+                    f"(t = {self.t:.6g})")
+        return None
+
+    def kinds(self) -> np.ndarray:
+        return self.p.kind.to_numpy()
+
+    @property
+    def n_fluid(self) -> int:
+        return int(np.sum(self.kinds() == FLUID))
+
+    @property
+    def n_wall(self) -> int:
+        return int(np.sum(self.kinds() == WALL))

@@ -1,0 +1,10 @@
+"""Viscous-term registry: ``viscosity.model`` in a case names one module here.
+
+Each module defines ``Params`` (a dataclass of its YAML keys), ``check(params, path)``,
+``effective(params, ctx) -> Effective`` and ``Model`` (a Taichi data-oriented class whose ``pair`` returns the
+viscous acceleration of particle i due to j), or ``Model = None`` for no term.
+"""
+from . import artificial, none
+from .base import Context, Effective
+
+REGISTRY = {"none": none, "artificial": artificial}

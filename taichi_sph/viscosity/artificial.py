@@ -1,0 +1,47 @@
+"""Monaghan artificial viscosity (Monaghan 1992; form of Colagrossi et al. 2017, PHYSICS.md item 3).
+
+    a_a = alpha h c0 sum_b (m_b / rho_ab) (v_ab . r_ab) / (r_ab^2 + xi^2) grad_a W_ab,
+    rho_ab = (rho_a + rho_b) / 2,  xi^2 = 0.01 h^2.
+
+Same form as Monaghan-Gingold, so in the continuum limit it is a Newtonian viscosity with
+nu = alpha h c0 / (2 (n + 2)) and second viscosity lambda = mu. ``approaching_only`` applies it to pairs with
+v_ab . r_ab < 0 only (DualSPHysics); the equivalence then holds in compression only.
+"""
+from dataclasses import dataclass
+
+import taichi as ti
+
+from .base import Effective
+
+
+@dataclass
+class Params:
+    alpha: float = 0.02
+    approaching_only: bool = False
+
+
+def check(params: Params, path: str) -> None:
+    if params.alpha < 0:
+        raise ValueError(f"{path}.alpha: expected a number >= 0, got {params.alpha}")
+
+
+def effective(params: Params, ctx):
+    return Effective.from_nu(params.alpha * ctx.h * ctx.c0 / (2.0 * (ctx.dim + 2)), 1.0, ctx)
+
+
+@ti.data_oriented
+class Model:
+    def __init__(self, params: Params, ctx, kernel, particles):
+        self.coef = params.alpha * ctx.h * ctx.c0
+        self.xi2 = 0.01 * ctx.h**2
+        self.approaching_only = params.approaching_only
+        self.kernel, self.p = kernel, particles
+
+    @ti.func
+    def pair(self, i, j, dr, r, vij):
+        vr = vij.dot(dr)
+        a = dr * 0.0
+        if ti.static(not self.approaching_only) or vr < 0.0:
+            rho_ab = 0.5 * (self.p.rho[i] + self.p.rho[j])
+            a = self.coef * self.p.mass[j] / rho_ab * vr / (r * r + self.xi2) * self.kernel.grad(dr, r)
+        return a
