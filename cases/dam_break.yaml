@@ -4,7 +4,7 @@ description: >
   n^2 = 2; Koshizuka & Oka 1996 with a = 0.146 m). Front position Z = x/a against T = t sqrt(2 g / a) in front.csv.
 params:
   a: 0.146           # column width (m)
-  a_over_dx: 40      # resolution
+  a_over_dx: 50      # resolution (the default run takes about two minutes on 2 cores)
 dim: 2
 dx: a / a_over_dx
 kernel: {type: wendland_c2, h_over_dx: 2.0}
@@ -16,7 +16,7 @@ geometry:
   tank: {lo: [0.0, 0.0], hi: [4 * a, 3 * a]}
 initial: {type: hydrostatic}
 walls: {slip: no_slip}
-density_diffusion: {type: molteni, delta: 0.1}
+density_diffusion: {type: antuono, delta: 0.1}
 viscosity: {model: artificial, alpha: 0.02}
 reference: {U: sqrt(2 * 9.81 * 2 * a), L: a}
 probes: {front: {a: a}}

@@ -111,6 +111,13 @@ class OutputConfig:
 
 
 @dataclass
+class StopConfig:
+    """Blow-up detection: the run stops when one of these is crossed."""
+    density_deviation: float = 0.2  # max |rho - rho0| / rho0
+    dt_fraction: float = 1e-3  # dt below this fraction of the initial dt
+
+
+@dataclass
 class ReferenceConfig:
     U: Optional[float] = None
     L: Optional[float] = None
@@ -146,6 +153,7 @@ class CaseConfig:
     density_diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
     viscosity: ViscosityConfig = field(default_factory=ViscosityConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
+    stop_if: StopConfig = field(default_factory=StopConfig)
     reference: ReferenceConfig = field(default_factory=ReferenceConfig)
     probes: ProbesConfig = field(default_factory=ProbesConfig)
 
@@ -403,6 +411,8 @@ def validate(cfg: CaseConfig) -> None:
         raise ConfigError("domain.periodic: a periodic axis needs domain.lo and domain.hi")
     if d.lo is not None:
         _box(d.lo, d.hi, n, "domain")
+    _positive(cfg.stop_if.density_deviation, "stop_if.density_deviation")
+    _positive(cfg.stop_if.dt_fraction, "stop_if.dt_fraction")
     if cfg.output.color_range is not None and len(cfg.output.color_range) != 2:
         raise ConfigError(f"output.color_range: expected [low, high], got {cfg.output.color_range}")
     try:

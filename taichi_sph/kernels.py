@@ -5,7 +5,7 @@
   ``W = a_n (1 - q/2)^4 (2q + 1)``, a_2 = 7/(4 pi h^2), a_3 = 21/(16 pi h^3).
 - Cubic spline (Monaghan & Lattanzio 1985), q_max = 2: a_2 = 10/(7 pi h^2), a_3 = 1/(pi h^3).
 - Quintic spline (Morris et al. 1997), q_max = 3: ``W = a_n [(3-q)^5 - 6(2-q)^5 + 15(1-q)^5]`` (terms where positive),
-  a_2 = 7/(478 pi h^2), a_3 = 3/(359 pi h^3).
+  a_2 = 7/(478 pi h^2), a_3 = 1/(120 pi h^3) (the 3/(359 pi) often quoted fails the normalisation test by 3e-3).
 """
 import math
 
@@ -15,7 +15,7 @@ Q_MAX = {"wendland_c2": 2.0, "cubic_spline": 2.0, "quintic_spline": 3.0}
 _NORM = {
     "wendland_c2": {2: 7.0 / (4.0 * math.pi), 3: 21.0 / (16.0 * math.pi)},
     "cubic_spline": {2: 10.0 / (7.0 * math.pi), 3: 1.0 / math.pi},
-    "quintic_spline": {2: 7.0 / (478.0 * math.pi), 3: 3.0 / (359.0 * math.pi)},
+    "quintic_spline": {2: 7.0 / (478.0 * math.pi), 3: 1.0 / (120.0 * math.pi)},
 }
 
 

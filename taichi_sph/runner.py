@@ -138,9 +138,7 @@ def run(cfg, out_dir, overwrite: bool = False, echo=print) -> RunResult:
             if solver.steps % cfg.output.diagnostics_every == 0 or solver.t >= cfg.time.end:
                 row = solver.diagnostics()
                 diag.write(row)
-                problem = solver.health()
-                if problem is None and solver.dt0 is not None and solver.dt < 1e-3 * solver.dt0:
-                    problem = f"time step collapsed to {solver.dt:.3g} s (initial {solver.dt0:.3g} s, {solver.dt_limit})"
+                problem = solver.health() or _limits_crossed(cfg.stop_if, solver, row)
                 if problem is not None:
                     error = problem
                     break
@@ -195,6 +193,16 @@ def run(cfg, out_dir, overwrite: bool = False, echo=print) -> RunResult:
     echo(f"done: {solver.steps} steps, {wall:.1f} s wall, {metrics['particle_steps_per_s']:.3g} particle-steps/s, "
          f"{frame_count} frames in {folder / 'frames'}")
     return RunResult(folder=folder, metrics=metrics)
+
+
+def _limits_crossed(stop, solver, row):
+    if row["max_density_deviation"] > stop.density_deviation:
+        return (f"density deviation {row['max_density_deviation']:.3g} exceeds stop_if.density_deviation = "
+                f"{stop.density_deviation:g} at t = {solver.t:.6g}")
+    if solver.dt_limit != "fixed" and solver.steps > 0 and solver.dt < stop.dt_fraction * solver.dt0:
+        return (f"time step collapsed to {solver.dt:.3g} s (initial {solver.dt0:.3g} s, limited by "
+                f"{solver.dt_limit}) at t = {solver.t:.6g}")
+    return None
 
 
 def _progress(solver, cfg, n_total: int, wall: float) -> str:

@@ -3,9 +3,13 @@
 Equations (PHYSICS.md), for fluid particle a:
     drho_a/dt = rho_a sum_b V_b v_ab . grad_a W_ab  [+ delta-SPH diffusion]
     dv_a/dt   = -sum_b m_b (p_a / rho_a^2 + p_b / rho_b^2) grad_a W_ab + a_visc_a + g
-Integrator: kick-drift-kick leapfrog (velocity Verlet), second order and symplectic for the conservative part:
-    v^(n+1/2) = v^n + dt/2 a^n,  rho^(n+1/2) = rho^n + dt/2 drho^n,  x^(n+1) = x^n + dt v^(n+1/2),
-    rho^(n+1) = rho^(n+1/2) + dt/2 drho(x^(n+1), v^(n+1/2)),  v^(n+1) = v^(n+1/2) + dt/2 a(x^(n+1), rho^(n+1)).
+Integrator: kick-drift-kick leapfrog with (x, rho) drifted together by the half-step velocity, second order and
+time-symmetric:
+    v^(n+1/2) = v^n + dt/2 a^n,   x^(n+1) = x^n + dt v^(n+1/2),
+    rho^(n+1) = rho^n + dt/2 [drho(x^n, v^(n+1/2)) + drho(x^(n+1), v^(n+1/2))],
+    v^(n+1)   = v^(n+1/2) + dt/2 a(x^(n+1), rho^(n+1)).
+Both density rates use the same v^(n+1/2): an update that mixes drho(v^(n-1/2)) and drho(v^(n+1/2)) amplifies
+acoustic modes by (1 + (k c dt)^2 / 2) a step (seen as pressure layering in a tank at rest).
 Time step: dt = min(C_cfl h / (c0 + |v|max), C_visc h^2 / nu, C_force sqrt(h / |a|max)).
 Only the features a scene asks for are compiled in (``ti.static``) and allocated.
 """
@@ -15,6 +19,7 @@ import math
 import numpy as np
 import taichi as ti
 
+from .body_force import BodyForce
 from .diffusion import DensityDiffusion
 from .eos import StateEquation
 from .kernels import SmoothingKernel
@@ -35,9 +40,10 @@ class Solver:
         self.p.load(scene.state())
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
         self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support)
+        self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         g = cfg.gravity
-        self.gravity = ti.Vector(list(map(float, g))) if g is not None and any(g) else None
+        self.gravity = BodyForce(g) if g is not None and any(g) else None
         self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
                                 cfg.walls.slip == "no_slip") if scene.n_wall else None
         dd = cfg.density_diffusion
@@ -103,17 +109,22 @@ class Solver:
                 self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
                 a = acc.a + acc.visc
                 if ti.static(self.has_gravity):
-                    a += self.gravity
+                    a += self.gravity.value()
                 self.p.acc[i] = a
                 if ti.static(self.has_viscosity):
                     self.power[None] += ti.cast(self.p.mass[i] * self.p.vel[i].dot(acc.visc), ti.f64)
 
     # ------------------------------------------------------------ integrator
     @ti.kernel
-    def _kick_drift(self, dt: float):
+    def _kick(self, dt: float):
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 self.p.vel[i] += 0.5 * dt * self.p.acc[i]
+
+    @ti.kernel
+    def _drift(self, dt: float):
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
                 self.p.rho[i] += 0.5 * dt * self.p.drho[i]
                 self.p.pos[i] = self.grid.wrap(self.p.pos[i] + dt * self.p.vel[i])
 
@@ -124,33 +135,40 @@ class Solver:
                 self.p.rho[i] += 0.5 * dt * self.p.drho[i]
 
     @ti.kernel
-    def _kick_velocity(self, dt: float):
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                self.p.vel[i] += 0.5 * dt * self.p.acc[i]
+    def _account_dissipation(self, dt: float):
         self.dissipated[None] += dt * self.power[None]
 
     def _sort(self):
         self.grid.build(self.p.pos)
         self.p.reorder(self.grid.order)
 
-    def _rates(self, dt=None):
-        """Neighbour search and the passes at the new positions; with dt, the two half kicks around the forces."""
-        self._sort()
+    def _density_rate(self):
         if self.diffusion is not None and self.diffusion.renormalised:
             self.diffusion.renormalised_gradient()
         self._density_pass()
-        if dt is not None:
-            self._kick_density(dt)
+
+    def _forces(self):
         if self.walls is not None:
             self.walls.extrapolate()
         self._force_pass()
 
+    def _rates(self):
+        """Neighbour search and both passes at the current state (start-up)."""
+        self._sort()
+        self._density_rate()
+        self._forces()
+
     def step(self, max_dt: float = math.inf) -> float:
         dt = min(self.time_step(), max_dt)
-        self._kick_drift(dt)
-        self._rates(dt)
-        self._kick_velocity(dt)
+        self._kick(dt)
+        self._density_pass()  # at x^n (lists still valid), v^(n+1/2)
+        self._drift(dt)
+        self._sort()
+        self._density_rate()  # at x^(n+1), v^(n+1/2)
+        self._kick_density(dt)
+        self._forces()
+        self._kick(dt)
+        self._account_dissipation(dt)
         self.t += dt
         self.steps += 1
         return dt
@@ -195,7 +213,7 @@ class Solver:
                 rho = ti.cast(self.p.rho[i], ti.f64)
                 self.sums[0] += 0.5 * m * v.norm_sqr()
                 if ti.static(self.has_gravity):
-                    self.sums[1] -= m * ti.cast(self.gravity, ti.f64).dot(ti.cast(self.p.pos[i], ti.f64))
+                    self.sums[1] -= m * ti.cast(self.gravity.value(), ti.f64).dot(ti.cast(self.p.pos[i], ti.f64))
                 self.sums[2] += m * self.eos.internal_energy(rho)
                 ti.atomic_max(self.sums[3], v.norm())
                 ti.atomic_max(self.sums[4], ti.abs(rho - self.eos.rho0) / self.eos.rho0)
@@ -213,16 +231,18 @@ class Solver:
 
     def health(self):
         """None when the state is usable, else a message naming the first bad particle and quantity."""
-        escaped = int(self.grid.escaped[None])
         state = self.p.state()
         for name in ("pos", "vel", "rho"):
             bad = ~np.isfinite(state[name].reshape(len(state[name]), -1)).all(axis=1)
             if bad.any():
                 k = int(np.argmax(bad))
                 return f"{name} of particle {k} is not finite ({state[name][k]}) at t = {self.t:.6g}"
-        if escaped >= 0:
-            return (f"particle {escaped} left the domain at position {state['pos'][escaped]} "
-                    f"(t = {self.t:.6g})")
+        if self.grid.escaped[None] >= 0:
+            lo, hi = self.domain
+            closed = ~np.asarray(self.grid.periodic)
+            out = np.any(((state["pos"] < lo) | (state["pos"] >= hi))[:, closed], axis=1)
+            k = int(np.argmax(out))
+            return f"particle {k} left the domain [{lo}, {hi}] at position {state['pos'][k]} (t = {self.t:.6g})"
         return None
 
     def kinds(self) -> np.ndarray:

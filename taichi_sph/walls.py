@@ -14,7 +14,7 @@ from .particles import FLUID, WALL
 class AdamiWalls:
     def __init__(self, particles, grid, kernel, eos, gravity, no_slip: bool):
         self.p, self.grid, self.kernel, self.eos = particles, grid, kernel, eos
-        self.gravity = gravity  # ti.Vector or None
+        self.gravity = gravity  # BodyForce or None
         self.has_gravity = gravity is not None
         self.no_slip = no_slip
         dim, dtype = particles.dim, particles.dtype
@@ -43,7 +43,7 @@ class AdamiWalls:
                 if acc.w > 0.0:
                     p_w = acc.pw
                     if ti.static(self.has_gravity):
-                        p_w += self.gravity.dot(acc.rw)
+                        p_w += self.gravity.value().dot(acc.rw)
                     rho_w = self.eos.density(p_w / acc.w)
                     v_w = 2.0 * self.p.vel[i] - acc.vw / acc.w
                 self.p.rho[i] = rho_w

@@ -1,0 +1,31 @@
+"""Dam break: the surge front against Martin & Moyce 1952, and a 3-D dam break that writes frames."""
+import json
+
+import numpy as np
+
+from taichi_sph.output import read_csv
+from taichi_sph.references import front_reference
+
+from helpers import run_case
+
+
+def test_front_at_T2_within_10_percent_of_martin_moyce(tmp_path):
+    # coarse: a / dx = 20, to T = t sqrt(2 g / a) = 2.2
+    result = run_case("dam_break", tmp_path, "params.a_over_dx=20", "time.end=0.19", "output.frame_interval=null")
+    front = read_csv(result.folder / "front.csv")
+    assert front["T"].max() > 2.0
+    T_ref, Z_ref = front_reference()
+    z_sim = np.interp(2.0, front["T"], front["Z"])
+    z_ref = np.interp(2.0, T_ref, Z_ref)
+    assert abs(z_sim - z_ref) < 0.10 * z_ref
+    metrics = json.loads((result.folder / "metrics.json").read_text())
+    assert metrics["front_error_mean"] is not None and metrics["Re"] > 0
+
+
+def test_dam_break_3d_runs_and_writes_frames(tmp_path):
+    result = run_case("dam_break_3d", tmp_path, "time.end=0.03", "output.frame_interval=0.01")
+    frames = sorted((result.folder / "frames").glob("frame_*.png"))
+    assert len(frames) >= 3
+    assert result.metrics["status"] == "ok" and result.metrics["dim"] == 3
+    diag = read_csv(result.folder / "diagnostics.csv")
+    assert diag["kinetic"][-1] > 0  # the column has started to fall

@@ -1,0 +1,87 @@
+"""The cell-list search finds exactly the brute-force O(N^2) neighbour sets, 2-D and 3-D, with periodic axes."""
+import numpy as np
+import pytest
+import taichi as ti
+
+from taichi_sph.neighbors import CellGrid
+
+MAX_NEIGHBORS = 256
+
+
+@ti.data_oriented
+class NeighborLister:
+    def __init__(self, grid: CellGrid, pos):
+        self.grid, self.pos = grid, pos
+        self.count = ti.field(ti.i32, grid.n)
+        self.ids = ti.field(ti.i32, (grid.n, MAX_NEIGHBORS))
+
+    @ti.func
+    def _record(self, i, j, dr, r, acc: ti.template()):
+        self.ids[i, acc] = j
+        acc += 1
+
+    @ti.kernel
+    def list_all(self):
+        for i in self.pos:
+            acc = 0
+            self.grid.for_each_neighbor(i, self.pos, self._record, acc)
+            self.count[i] = acc
+
+
+def cell_list_neighbors(x, lo, hi, periodic, support):
+    n, dim = x.shape
+    pos = ti.Vector.field(dim, ti.f64, n)
+    pos.from_numpy(x)
+    grid = CellGrid(n, dim, lo, hi, periodic, support)
+    grid.build(pos)
+    order = grid.order.to_numpy()
+    assert sorted(order) == list(range(n))  # a permutation
+    pos.from_numpy(x[order])
+    lister = NeighborLister(grid, pos)
+    lister.list_all()
+    count, ids = lister.count.to_numpy(), lister.ids.to_numpy()
+    sets = [None] * n
+    for new in range(n):
+        sets[order[new]] = {int(order[j]) for j in ids[new, :count[new]]}
+    return sets, order, grid
+
+
+def brute_force(x, lo, hi, periodic, support):
+    length = np.asarray(hi) - np.asarray(lo)
+    dr = x[:, None, :] - x[None, :, :]
+    for d, p in enumerate(periodic):
+        if p:
+            dr[..., d] -= length[d] * np.round(dr[..., d] / length[d])
+    r = np.linalg.norm(dr, axis=-1)
+    np.fill_diagonal(r, np.inf)
+    return [set(np.nonzero(row < support)[0].tolist()) for row in r]
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("periodic", ["none", "one", "all"])
+def test_cell_list_equals_brute_force(taichi_cpu, dim, periodic):
+    rng = np.random.default_rng(7 + dim)
+    n = 900 if dim == 2 else 1500
+    lo, hi = np.zeros(dim), np.array([1.0, 0.8, 0.6][:dim])
+    flags = {"none": [False] * dim, "one": [True] + [False] * (dim - 1), "all": [True] * dim}[periodic]
+    support = 0.13
+    x = lo + rng.random((n, dim)) * (hi - lo)
+    found, _, _ = cell_list_neighbors(x, lo, hi, flags, support)
+    expected = brute_force(x, lo, hi, flags, support)
+    assert found == expected
+    assert sum(map(len, expected)) > 10 * n  # the test sees many pairs, across periodic sides too
+
+
+def test_sort_groups_cells_and_is_deterministic(taichi_cpu):
+    rng = np.random.default_rng(3)
+    x = rng.random((500, 2))
+    _, order_a, grid = cell_list_neighbors(x, [0, 0], [1, 1], [False, False], 0.1)
+    cells = grid.cell_of.to_numpy()[order_a]
+    assert np.all(np.diff(cells) >= 0)  # sorted by cell
+    _, order_b, _ = cell_list_neighbors(x, [0, 0], [1, 1], [False, False], 0.1)
+    assert np.array_equal(order_a, order_b)
+
+
+def test_periodic_axis_needs_three_cells(taichi_cpu):
+    with pytest.raises(ValueError, match="at least 3 kernel supports"):
+        CellGrid(10, 2, [0, 0], [0.25, 1.0], [True, False], 0.1)
