@@ -183,7 +183,8 @@ def evaluate(expr: str, names: dict[str, float], path: str) -> float:
             return -ev(node.operand) if isinstance(node.op, ast.USub) else ev(node.operand)
         if isinstance(node, ast.Name):
             if node.id not in scope:
-                raise ConfigError(f"{path}: unknown name '{node.id}' in '{expr}'{_suggest(node.id, scope)}")
+                raise ConfigError(f"{path}: '{expr}' is not a number, and '{node.id}' is not a name in params"
+                                  f"{_suggest(node.id, scope)}")
             return scope[node.id]
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _FUNCS:
             return _FUNCS[node.func.id](*[ev(a) for a in node.args])
@@ -191,6 +192,8 @@ def evaluate(expr: str, names: dict[str, float], path: str) -> float:
 
     try:
         return float(ev(ast.parse(expr, mode="eval")))
+    except ConfigError:
+        raise
     except SyntaxError:
         raise ConfigError(f"{path}: '{expr}' is not a number or an arithmetic expression of params") from None
     except (ZeroDivisionError, OverflowError, ValueError) as err:

@@ -1,0 +1,41 @@
+"""Periodic box: Taylor-Green decay with the artificial viscosity's equivalent nu, momentum conserved."""
+import math
+
+import numpy as np
+
+from taichi_sph import config
+from taichi_sph.output import read_csv
+from taichi_sph.runner import make_solver
+
+from conftest import CASES
+from helpers import final_state, run_case
+
+
+def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
+    # t <= 0.1: before particle disorder (no shifting yet) adds its own dissipation, which by t = 0.5 more than
+    # doubles the decay rate at nx = 30
+    overrides = ["params.nx=30", "time.end=0.1", "output.frame_interval=null", "output.snapshot_interval=null",
+                 "output.diagnostics_every=5"]
+    cfg = config.load(CASES / "taylor_green.yaml", overrides)
+    result = run_case("taylor_green", tmp_path, *overrides)
+    diag = read_csv(result.folder / "diagnostics.csv")
+    nu = result.metrics["nu"]
+    assert math.isclose(nu, 0.01, rel_tol=1e-9)  # alpha is set so that alpha h c0 / 8 = U L / Re
+    k = 2 * math.pi / cfg.params["L"]
+    # kinetic energy ~ exp(-4 nu k^2 t): fitted rate within 5% (measured: 2.9% at nx = 30, 1.2% at nx = 20)
+    rate = -np.polyfit(diag["t"], np.log(diag["kinetic"]), 1)[0]
+    assert abs(rate - 4 * nu * k**2) < 0.05 * 4 * nu * k**2
+    s = final_state(result)
+    momentum = (s["mass"][:, None] * s["vel"]).sum(axis=0)
+    assert np.abs(momentum).max() < 1e-5 * s["mass"].sum() * cfg.params["U"]
+
+
+def test_scene_pays_only_for_its_features():
+    cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=20"])
+    _, solver = make_solver(cfg)
+    assert solver.walls is None and solver.diffusion is None and not solver.has_gravity
+    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "density_diffusion.type=molteni",
+                                                 "walls.slip=free_slip"])
+    _, solver = make_solver(cfg)
+    assert solver.diffusion.grad_rho is None  # no renormalised gradient for Molteni-Colagrossi
+    assert solver.walls.v_dummy is None  # a free-slip wall keeps no dummy velocity
