@@ -15,6 +15,7 @@ Only the features a scene asks for are compiled in (``ti.static``) and allocated
 """
 
 import math
+import time
 
 import numpy as np
 import taichi as ti
@@ -67,6 +68,7 @@ class Solver:
                                      p_i=dtype)
         self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
         self.dt0 = None
+        self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         self._rates()
 
     # ------------------------------------------------------------ pair terms
@@ -158,17 +160,29 @@ class Solver:
         self._density_rate()
         self._forces()
 
+    def _phases(self, dt: float):
+        """The step as (part, call) pairs; ``profile`` times the parts."""
+        return (("integrate", lambda: self._kick(dt)),
+                ("density", self._density_pass),  # at x^n (lists still valid), v^(n+1/2)
+                ("integrate", lambda: self._drift(dt)),
+                ("neighbours", self._sort),
+                ("density", self._density_rate),  # at x^(n+1), v^(n+1/2)
+                ("integrate", lambda: self._kick_density(dt)),
+                ("forces", self._forces),
+                ("integrate", lambda: self._kick(dt)),
+                ("integrate", lambda: self._account_dissipation(dt)))
+
     def step(self, max_dt: float = math.inf) -> float:
         dt = min(self.time_step(), max_dt)
-        self._kick(dt)
-        self._density_pass()  # at x^n (lists still valid), v^(n+1/2)
-        self._drift(dt)
-        self._sort()
-        self._density_rate()  # at x^(n+1), v^(n+1/2)
-        self._kick_density(dt)
-        self._forces()
-        self._kick(dt)
-        self._account_dissipation(dt)
+        for part, call in self._phases(dt):
+            if self.profile is None:
+                call()
+            else:
+                ti.sync()
+                start = time.perf_counter()
+                call()
+                ti.sync()
+                self.profile[part] = self.profile.get(part, 0.0) + time.perf_counter() - start
         self.t += dt
         self.steps += 1
         return dt

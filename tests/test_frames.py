@@ -1,5 +1,6 @@
 """Frames rendered offscreen are valid, non-blank PNGs, through GGUI and through the ti.GUI fallback."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -10,8 +11,13 @@ from png import read_png
 
 @pytest.mark.parametrize("renderer", ["ggui", "gui"])
 def test_frames_are_valid_and_not_blank(tmp_path, renderer):
-    result = run_case("dam_break", tmp_path, "params.a_over_dx=10", "time.end=0.02", "output.frame_interval=0.01",
-                      f"output.renderer={renderer}", "output.image_size=[320, 240]")
+    try:
+        result = run_case("dam_break", tmp_path, "params.a_over_dx=10", "time.end=0.02", "output.frame_interval=0.01",
+                          f"output.renderer={renderer}", "output.image_size=[320, 240]")
+    except RuntimeError as err:
+        if "Vulkan" in str(err) and not os.environ.get("CI"):  # CI installs Mesa's software Vulkan
+            pytest.skip(f"no Vulkan driver here: {err}")
+        raise
     frames = sorted((result.folder / "frames").glob("frame_*.png"))
     assert len(frames) == 3
     for frame in frames:
