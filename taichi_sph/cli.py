@@ -24,6 +24,12 @@ def parser() -> argparse.ArgumentParser:
     _case_args(check)
     ls = sub.add_parser("list", help="list the cases in a folder")
     ls.add_argument("folder", nargs="?", default="cases")
+    ver = sub.add_parser("verify", help="apply each viscous term to an analytic field: error table with orders")
+    ver.add_argument("--dim", type=int, nargs="+", default=[2], choices=[2, 3])
+    ver.add_argument("--models", nargs="+", help="default: all (morris, monaghan_gingold, artificial, mg+bulk)")
+    ver.add_argument("--resolutions", type=int, nargs="+", help="nx per side (default 32 64 128 in 2-D, 16 24 32 in 3-D)")
+    ver.add_argument("--h-over-dx", type=float, help="default 4 in 2-D, 2 in 3-D")
+    ver.add_argument("--perturb", type=float, default=0.0, help="random lattice displacement, in dx")
     return ap
 
 
@@ -37,6 +43,8 @@ def main(argv=None) -> int:
     try:
         if args.command == "list":
             return _list(Path(args.folder))
+        if args.command == "verify":
+            return _verify(args)
         cfg = _load(args)
         if args.command == "check":
             return _check(cfg)
@@ -59,6 +67,21 @@ def _check(cfg) -> int:
     scene, solver = make_solver(cfg)
     for line in describe(cfg, scene, solver):
         print(line)
+    return 0
+
+
+def _verify(args) -> int:
+    from .verify import MODELS, convergence, format_table
+    rows = []
+    for dim in args.dim:
+        resolutions = args.resolutions or ([32, 64, 128] if dim == 2 else [16, 24, 32])
+        h_over_dx = args.h_over_dx or (4.0 if dim == 2 else 2.0)
+        for name in args.models or list(MODELS):
+            if name not in MODELS:
+                raise config.ConfigError(f"--models: unknown model {name!r}; known: {', '.join(MODELS)}")
+            rows += convergence(name, dim, resolutions, h_over_dx, args.perturb)
+    print("relative rms error of a_visc against mu lap(v) + (mu + lambda) grad(div v), periodic unit box")
+    print(format_table(rows))
     return 0
 
 

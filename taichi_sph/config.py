@@ -19,6 +19,7 @@ from typing import Any, Literal, Optional
 import yaml
 
 from .viscosity import REGISTRY as VISCOSITY_MODELS
+from .viscosity import bulk as bulk_term
 
 
 class ConfigError(ValueError):
@@ -87,6 +88,7 @@ class DiffusionConfig:
 class ViscosityConfig:
     model: str = "none"
     params: Any = None  # the model's own Params dataclass
+    bulk: Optional[bulk_term.Params] = None  # Avalos et al. 2020, with monaghan_gingold only
 
 
 @dataclass
@@ -278,28 +280,41 @@ def _dataclass(cls, value, path: str, names: dict[str, float]):
     if not isinstance(value, dict):
         raise ConfigError(f"{_p(path)}: expected a mapping, got {value!r}")
     hints = typing.get_type_hints(cls)
-    known = {f.name: f for f in dataclasses.fields(cls)}
+    known = {_key(f): f for f in dataclasses.fields(cls)}
     for key in value:
         if key not in known:
             raise ConfigError(f"{_p(path, key)}: unknown key{_suggest(str(key), known)}; "
                               f"known keys: {', '.join(known)}")
     kwargs = {}
-    for name, f in known.items():
-        if name in value:
-            kwargs[name] = convert(hints[name], value[name], _p(path, name), names)
+    for key, f in known.items():
+        if key in value:
+            kwargs[f.name] = convert(hints[f.name], value[key], _p(path, key), names)
         elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
-            raise ConfigError(f"{_p(path, name)}: missing required key ({_describe(hints[name])})")
+            raise ConfigError(f"{_p(path, key)}: missing required key ({_describe(hints[f.name])})")
     return cls(**kwargs)
 
 
+def _key(f: dataclasses.Field) -> str:
+    """The YAML key of a field (``metadata={"key": ...}`` where the name is a Python keyword)."""
+    return f.metadata.get("key", f.name)
+
+
 def _viscosity(value, path: str, names: dict[str, float]) -> ViscosityConfig:
+    if not isinstance(value or {}, dict):
+        raise ConfigError(f"{path}: expected a mapping, got {value!r}")
     value = dict(value or {})
     model = value.pop("model", "none")
     if model not in VISCOSITY_MODELS:
         raise ConfigError(f"{path}.model: unknown viscous model {model!r}{_suggest(str(model), VISCOSITY_MODELS)}; "
                           f"known models: {', '.join(VISCOSITY_MODELS)}")
+    bulk = value.pop("bulk", None)
+    if bulk is not None:
+        if model != "monaghan_gingold":
+            raise ConfigError(f"{path}.bulk: the bulk term completes the Monaghan-Gingold stress; use it with "
+                              f"model: monaghan_gingold (got {model!r})")
+        bulk = _dataclass(bulk_term.Params, bulk, f"{path}.bulk", names)
     params = _dataclass(VISCOSITY_MODELS[model].Params, value, path, names)
-    return ViscosityConfig(model=model, params=params)
+    return ViscosityConfig(model=model, params=params, bulk=bulk)
 
 
 def _p(path: str, key: str | None = None) -> str:
@@ -370,10 +385,22 @@ def load(path: str | Path, overrides: list[str] = ()) -> CaseConfig:
 
 
 def to_dict(cfg: CaseConfig) -> dict:
-    out = dataclasses.asdict(cfg)
+    out = _as_dict(cfg)
     visc = out.pop("viscosity")
     out["viscosity"] = {"model": visc["model"], **(visc["params"] or {})}
+    if visc["bulk"] is not None:
+        out["viscosity"]["bulk"] = visc["bulk"]
     return out
+
+
+def _as_dict(obj):
+    if dataclasses.is_dataclass(obj):
+        return {_key(f): _as_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, list):
+        return [_as_dict(v) for v in obj]
+    if isinstance(obj, dict):
+        return {k: _as_dict(v) for k, v in obj.items()}
+    return obj
 
 
 def dump(cfg: CaseConfig) -> str:
@@ -420,6 +447,8 @@ def validate(cfg: CaseConfig) -> None:
         raise ConfigError(f"output.color_range: expected [low, high], got {cfg.output.color_range}")
     try:
         VISCOSITY_MODELS[cfg.viscosity.model].check(cfg.viscosity.params, "viscosity")
+        if cfg.viscosity.bulk is not None:
+            bulk_term.check(cfg.viscosity.bulk, "viscosity.bulk")
     except ValueError as err:
         raise ConfigError(str(err)) from None
 

@@ -57,7 +57,8 @@ def describe(cfg, scene, solver) -> list[str]:
 def viscosity_line(cfg, eff) -> str:
     if eff is None:
         return f"viscosity: {cfg.viscosity.model} (inviscid)"
-    text = (f"viscosity: {cfg.viscosity.model}: shear nu = {eff.nu:.4g} m^2/s (mu = {eff.mu:.4g} Pa s), "
+    name = cfg.viscosity.model + (" + bulk term (Avalos et al. 2020)" if cfg.viscosity.bulk is not None else "")
+    text = (f"viscosity: {name}: shear nu = {eff.nu:.4g} m^2/s (mu = {eff.mu:.4g} Pa s), "
             f"second viscosity lambda = {eff.lam:.4g} Pa s, bulk kappa = {eff.kappa:.4g} Pa s")
     re = reynolds(cfg, eff)
     if re is not None:

@@ -27,6 +27,7 @@ from .kernels import SmoothingKernel
 from .neighbors import CellGrid
 from .particles import FLUID, WALL, Particles
 from .viscosity import REGISTRY, Context
+from .viscosity import bulk as bulk_term
 from .walls import AdamiWalls
 
 
@@ -54,10 +55,16 @@ class Solver:
         ctx = Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
         self.effective = model.effective(cfg.viscosity.params, ctx)
         self.viscosity = model.Model(cfg.viscosity.params, ctx, self.kernel, self.p) if model.Model else None
+        self.bulk = None
+        if cfg.viscosity.bulk is not None:
+            lam = cfg.viscosity.bulk.second_viscosity(self.effective.mu, cfg.dim)
+            self.effective = self.effective.with_lambda(lam, ctx)
+            self.bulk = bulk_term.Model(cfg.viscosity.bulk, self.effective, ctx, self.kernel, self.p)
         # compile-time switches
         self.has_gravity = self.gravity is not None
         self.has_diffusion = self.diffusion is not None
         self.has_viscosity = self.viscosity is not None
+        self.has_bulk = self.bulk is not None
         self.wall_friction = self.walls is not None and self.walls.no_slip
 
         self.extremes = ti.field(dtype, 2)  # max |v|, max |a| over fluid
@@ -74,11 +81,12 @@ class Solver:
     # ------------------------------------------------------------ pair terms
     @ti.func
     def _continuity(self, i, j, dr, r, acc: ti.template()):
-        # V_j v_ij . grad_i W_ij; a wall contributes its prescribed velocity (stored in vel)
-        acc += self.p.mass[j] / self.p.rho[j] * (self.p.vel[i] - self.p.vel[j]).dot(self.kernel.grad(dr, r))
+        # acc[0]: s_i = sum_j V_j v_ij . grad_i W_ij (a wall contributes its prescribed velocity, stored in vel);
+        # acc[1]: delta-SPH diffusion
+        acc[0] += self.p.mass[j] / self.p.rho[j] * (self.p.vel[i] - self.p.vel[j]).dot(self.kernel.grad(dr, r))
         if ti.static(self.has_diffusion):
             if self.p.kind[j] == FLUID:
-                acc += self.diffusion.pair(i, j, dr, r) / self.p.rho[i]
+                acc[1] += self.diffusion.pair(i, j, dr, r)
 
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
@@ -88,17 +96,23 @@ class Solver:
         if ti.static(self.has_viscosity):
             if self.p.kind[j] == FLUID:
                 acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.p.vel[j])
+                if ti.static(self.has_bulk):
+                    acc.visc += self.bulk.pair(i, j, dr, r, self.bulk.s[j])
             elif ti.static(self.wall_friction):
                 acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.walls.viscous_velocity(j))
+                if ti.static(self.has_bulk):
+                    acc.visc += self.bulk.pair(i, j, dr, r, self.bulk.s[i])
 
     # ------------------------------------------------------------ passes
     @ti.kernel
     def _density_pass(self):
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
-                div = ti.cast(0.0, self.p.dtype)
-                self.grid.for_each_neighbor(i, self.p.pos, self._continuity, div)
-                self.p.drho[i] = self.p.rho[i] * div
+                acc = ti.Vector([0.0, 0.0], self.p.dtype)
+                self.grid.for_each_neighbor(i, self.p.pos, self._continuity, acc)
+                self.p.drho[i] = self.p.rho[i] * acc[0] + acc[1]
+                if ti.static(self.has_bulk):
+                    self.bulk.s[i] = acc[0]
 
     @ti.kernel
     def _force_pass(self):
@@ -205,8 +219,8 @@ class Solver:
         vmax, amax = (float(x) for x in self.extremes.to_numpy())
         tc = self.time_cfg
         limits = {"cfl": tc.cfl * self.h / (self.c0 + vmax)}
-        if self.effective is not None and self.effective.nu > 0:
-            limits["viscous"] = tc.viscous_factor * self.h**2 / self.effective.nu
+        if self.effective is not None and self.effective.diffusivity > 0:
+            limits["viscous"] = tc.viscous_factor * self.h**2 / self.effective.diffusivity
         if amax > 0:
             limits["force"] = tc.force_factor * math.sqrt(self.h / amax)
         self.dt_limit = min(limits, key=limits.get)

@@ -2,6 +2,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from taichi_sph.output import read_csv
 from taichi_sph.references import front_reference
@@ -29,3 +30,19 @@ def test_dam_break_3d_runs_and_writes_frames(tmp_path):
     assert result.metrics["status"] == "ok" and result.metrics["dim"] == 3
     diag = read_csv(result.folder / "diagnostics.csv")
     assert diag["kinetic"][-1] > 0  # the column has started to fall
+
+
+@pytest.mark.parametrize("viscosity", [
+    "{model: artificial, alpha: 0.02}",
+    "{model: morris, nu: 1.0e-6}",
+    "{model: monaghan_gingold, nu: 1.0e-6}",
+    "{model: monaghan_gingold, nu: 1.0e-6, bulk: {kappa: 0.01}}",
+])
+def test_every_viscous_model_runs_the_dam_break_to_the_end(tmp_path, viscosity):
+    # through the impact on the far wall and the run-up (t = 0.5 s, t sqrt(g/a) = 4.1), coarse a/dx = 20
+    result = run_case("dam_break", tmp_path, "params.a_over_dx=20", f"viscosity={viscosity}",
+                      "output.frame_interval=null")
+    assert result.metrics["status"] == "ok" and result.metrics["t_end"] == pytest.approx(0.5)
+    diag = read_csv(result.folder / "diagnostics.csv")
+    assert np.all(diag["dissipated"] <= 0)  # viscous work only removes energy
+    assert diag["max_density_deviation"].max() < 0.1

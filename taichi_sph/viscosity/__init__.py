@@ -4,7 +4,7 @@ Each module defines ``Params`` (a dataclass of its YAML keys), ``check(params, p
 ``effective(params, ctx) -> Effective`` and ``Model`` (a Taichi data-oriented class whose ``pair`` returns the
 viscous acceleration of particle i due to j), or ``Model = None`` for no term.
 """
-from . import artificial, none
+from . import artificial, monaghan_gingold, morris, none
 from .base import Context, Effective
 
-REGISTRY = {"none": none, "artificial": artificial}
+REGISTRY = {"none": none, "artificial": artificial, "morris": morris, "monaghan_gingold": monaghan_gingold}

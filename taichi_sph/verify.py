@@ -1,0 +1,90 @@
+"""Operator check: each viscous term applied to an analytic velocity field on a periodic lattice, against its
+claimed continuum limit ``rho a = mu lap(v) + (mu + lambda) grad(div v)`` (mu, lambda as the model states them).
+
+The field has non-zero divergence: component d is a plane wave ``v_d = sin(k_d . x + phi_d)`` with wave vectors
+of length sqrt(2) 2 pi on the unit box, so lap(v_d) = -|k_d|^2 v_d and
+``d_j div(v) = -sum_d k_d[d] k_d[j] sin(k_d . x + phi_d)``.
+"""
+import math
+
+import numpy as np
+
+from . import config
+from .runner import init_taichi
+from .scene import build
+from .solver import Solver
+
+_WAVES = {2: np.array([[1, 1], [-1, 1]]), 3: np.array([[1, 1, 0], [0, 1, 1], [1, 0, 1]])}
+_PHASES = np.array([0.3, 1.1, 2.0])
+
+
+def wave_field(x: np.ndarray):
+    """(v, lap v, grad div v) of the test field at points x (N, n)."""
+    n = x.shape[1]
+    k = 2 * math.pi * _WAVES[n]
+    arg = x @ k.T + _PHASES[:n]  # (N, n): argument of component d
+    v = np.sin(arg)
+    lap = -np.sum(k**2, axis=1) * v
+    grad_div = -np.sin(arg) @ (np.diag(k)[:, None] * k)  # sum_d k_d[d] k_d[j] sin(arg_d)
+    return v, lap, grad_div
+
+
+def periodic_case(dim: int, nx: int, h_over_dx: float, viscosity: dict, periodic: bool = True):
+    """nx^dim particles of unit density filling the unit box; without periodicity the grid has room around it."""
+    pad = 0.0 if periodic else 0.5
+    raw = {"name": "verify", "dim": dim, "dx": 1.0 / nx, "precision": "f64",
+           "kernel": {"type": "wendland_c2", "h_over_dx": h_over_dx}, "fluid": {"rho0": 1.0, "c0": 10.0},
+           "domain": {"lo": [-pad] * dim, "hi": [1.0 + pad] * dim, "periodic": [periodic] * dim},
+           "geometry": {"fluid": [{"lo": [0.0] * dim, "hi": [1.0] * dim}]},
+           "viscosity": viscosity, "time": {"end": 1.0}}
+    return config.from_raw(raw)
+
+
+def viscous_acceleration(cfg, pos: np.ndarray, vel: np.ndarray):
+    """a_visc of every particle (rho = rho0, so the pressure force vanishes), with positions and effective
+    viscosities, for particles at ``pos`` moving with ``vel``. Also returns the dissipation power."""
+    init_taichi(cfg)
+    scene = build(cfg)
+    scene.pos, scene.vel = pos, vel
+    solver = Solver(cfg, scene)
+    return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.effective, float(solver.power[None])
+
+
+def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb: float = 0.0, seed: int = 1):
+    """Relative rms error of a_visc against the continuum limit, on a (perturbed) periodic lattice."""
+    cfg = periodic_case(dim, nx, h_over_dx, viscosity)
+    x = build(cfg).pos
+    if perturb:
+        x = np.mod(x + perturb * cfg.dx * np.random.default_rng(seed).uniform(-1, 1, x.shape), 1.0)
+    v, _, _ = wave_field(x)
+    pos, acc, eff, _ = viscous_acceleration(cfg, x, v)
+    _, lap, grad_div = wave_field(pos)
+    exact = (eff.mu * lap + (eff.mu + eff.lam) * grad_div) / cfg.fluid.rho0
+    return cfg.h, float(np.sqrt(np.mean(np.sum((acc - exact) ** 2, axis=1)) / np.mean(np.sum(exact**2, axis=1))))
+
+
+MODELS = {
+    "morris": {"model": "morris", "nu": 0.01},
+    "monaghan_gingold": {"model": "monaghan_gingold", "nu": 0.01},
+    "artificial": {"model": "artificial", "alpha": 0.05},
+    "mg+bulk": {"model": "monaghan_gingold", "nu": 0.01, "bulk": {"kappa": 0.05}},
+}
+
+
+def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: float = 0.0):
+    """Rows (model, dim, lattice, nx, h, error, observed order vs the previous row)."""
+    rows, prev = [], None
+    for nx in resolutions:
+        h, err = operator_error(MODELS[name], dim, nx, h_over_dx, perturb)
+        order = math.log(prev[1] / err) / math.log(prev[0] / h) if prev else None
+        rows.append((name, dim, f"perturbed {perturb:g} dx" if perturb else "regular", nx, h, err, order))
+        prev = (h, err)
+    return rows
+
+
+def format_table(rows) -> str:
+    lines = [f"{'model':18s} {'dim':>3s} {'lattice':18s} {'nx':>4s} {'h':>9s} {'rel. error':>11s} {'order':>6s}"]
+    for name, dim, lattice, nx, h, err, order in rows:
+        lines.append(f"{name:18s} {dim:3d} {lattice:18s} {nx:4d} {h:9.4g} {err:11.3e} "
+                     f"{'' if order is None else f'{order:6.2f}'}")
+    return "\n".join(lines)

@@ -1,0 +1,43 @@
+"""Bulk-viscosity term of Avalos, Antuono, Colagrossi & Souto-Iglesias 2020 (Phys. Rev. E 101, 013302), added to
+Monaghan-Gingold so that shear and bulk viscosity are independent:
+
+    f_i = lambda_SPH sum_j (s_i + s_j) F(r_ij) r_ij V_i V_j,   a_i = f_i / m_i,
+    lambda_SPH = kappa - (1 + 2/n) mu,   s = rhodot / rho = sum_j V_j v_ij . grad_i W_ij  (continuity, same step).
+
+sum_j V_j (s_i + s_j) grad_i W_ij -> grad s = -grad(div v), so the term adds lambda_SPH grad(div v) to MG's
+2 mu grad(div v): together rho a = mu lap(v) + (mu + lambda) grad(div v) with lambda = kappa - 2 mu / n.
+Its dissipation power is -lambda_SPH sum_i V_i s_i^2; with MG's it is <= 0 for every velocity field exactly
+when kappa >= 0 (uniform expansion v = c x gives P = -kappa (div v)^2 |Omega|). A wall particle takes the s of
+the fluid particle it faces.
+"""
+from dataclasses import dataclass, field
+from typing import Optional
+
+import taichi as ti
+
+
+@dataclass
+class Params:
+    kappa: Optional[float] = None  # bulk viscosity (Pa s)
+    lam: Optional[float] = field(default=None, metadata={"key": "lambda"})  # second viscosity (Pa s)
+
+    def second_viscosity(self, mu: float, dim: int) -> float:
+        return self.lam if self.lam is not None else self.kappa - 2.0 * mu / dim
+
+
+def check(params: Params, path: str) -> None:
+    if (params.kappa is None) == (params.lam is None):
+        raise ValueError(f"{path}: give exactly one of kappa (bulk viscosity, Pa s) or lambda (second viscosity, Pa s)")
+
+
+@ti.data_oriented
+class Model:
+    def __init__(self, params: Params, effective, ctx, kernel, particles):
+        self.lambda_sph = effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu
+        self.kernel, self.p = kernel, particles
+        self.s = ti.field(particles.dtype, particles.n)
+
+    @ti.func
+    def pair(self, i, j, dr, r, s_j):
+        volume_j = self.p.mass[j] / self.p.rho[j]
+        return self.lambda_sph / self.p.rho[i] * volume_j * (self.s[i] + s_j) * self.kernel.F(r) * dr

@@ -1,0 +1,39 @@
+"""Monaghan & Gingold 1983 (J. Comput. Phys. 52, 374) as a physical viscosity (Colagrossi et al. 2017, PRE 96):
+
+    a_a = K (mu / rho_a) sum_b V_b (v_ab . r_ab) / r_ab^2 grad_a W_ab,   K = 2 (n + 2)
+
+Continuum limit rho a = mu lap(v) + 2 mu grad(div v): second viscosity lambda = mu (bulk kappa = mu + 2 mu / n).
+Central pair forces: linear and angular momentum conserved exactly. (The seed slide's extra factor 2 and minus
+sign are typos: the constant K above is the one the continuum-limit test proves.)
+"""
+from dataclasses import dataclass
+
+import taichi as ti
+
+from .base import Effective
+from .physical import ShearViscosity, check_shear
+
+
+@dataclass
+class Params(ShearViscosity):
+    pass
+
+
+def check(params: Params, path: str) -> None:
+    check_shear(params, path)
+
+
+def effective(params: Params, ctx):
+    return Effective.from_nu(params.kinematic(ctx.rho0), 1.0, ctx)
+
+
+@ti.data_oriented
+class Model:
+    def __init__(self, params: Params, ctx, kernel, particles):
+        self.k_mu = 2.0 * (ctx.dim + 2) * params.kinematic(ctx.rho0) * ctx.rho0
+        self.kernel, self.p = kernel, particles
+
+    @ti.func
+    def pair(self, i, j, dr, r, vij):
+        volume_j = self.p.mass[j] / self.p.rho[j]
+        return self.k_mu / self.p.rho[i] * volume_j * vij.dot(dr) / (r * r) * self.kernel.grad(dr, r)

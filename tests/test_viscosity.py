@@ -1,0 +1,111 @@
+"""Viscous terms: continuum limits (2-D, 3-D), conservation, second law, stated viscosities."""
+import numpy as np
+import pytest
+
+from taichi_sph import config
+from taichi_sph.config import ConfigError
+from taichi_sph.runner import viscosity_line
+from taichi_sph.scene import build
+from taichi_sph.verify import MODELS, convergence, periodic_case, viscous_acceleration
+
+from conftest import CASES
+
+CONVERGING = ["morris", "monaghan_gingold", "mg+bulk"]
+
+
+@pytest.mark.parametrize("name", CONVERGING)
+def test_continuum_limit_2d_second_order(name):
+    # regular periodic lattice, h = 4 dx; measured orders 1.9-2.0 (nx 32 -> 64 -> 128), errors 2-5 % at nx = 64
+    (_, _, _, _, _, coarse, _), (_, _, _, _, _, fine, order) = convergence(name, 2, [32, 64], 4.0)
+    assert fine < 0.06 and order > 1.7
+
+
+@pytest.mark.parametrize("name", CONVERGING)
+def test_continuum_limit_3d(name):
+    (_, _, _, _, _, coarse, _), (_, _, _, _, _, fine, order) = convergence(name, 3, [16, 24], 2.0)
+    assert fine < 0.12 and order > 1.5
+
+
+def test_artificial_viscosity_is_mg_with_equivalent_nu():
+    # nu = alpha h c0 / (2 (n + 2)); the xi^2 = 0.01 h^2 regularisation leaves a ~2 % plateau (see verify table)
+    (_, _, _, _, _, coarse, _), (_, _, _, _, _, fine, _) = convergence("artificial", 2, [32, 64], 4.0)
+    assert fine < 0.05 and fine < 0.5 * coarse
+
+
+def random_cloud(name: str, dim: int = 2, seed: int = 5):
+    cfg = periodic_case(dim, 12 if dim == 2 else 6, 1.5, MODELS[name], periodic=False)
+    rng = np.random.default_rng(seed)
+    n = (12 if dim == 2 else 6) ** dim
+    x = rng.random((n, dim))
+    v = rng.normal(size=(n, dim))
+    return cfg, x, v
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_momentum_conservation_on_random_particles(name):
+    cfg, x, v = random_cloud(name)
+    pos, acc, _, _ = viscous_acceleration(cfg, x, v)
+    m = cfg.fluid.rho0 * cfg.dx**2
+    scale = m * np.abs(acc).sum()
+    assert np.abs((m * acc).sum(axis=0)).max() < 1e-12 * scale
+    torque = m * (pos[:, 0] * acc[:, 1] - pos[:, 1] * acc[:, 0]).sum()
+    torque_scale = m * (np.linalg.norm(pos, axis=1) * np.linalg.norm(acc, axis=1)).sum()
+    if name == "morris":
+        assert abs(torque) > 1e-3 * torque_scale  # non-central pair forces
+    else:
+        assert abs(torque) < 1e-12 * torque_scale
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_dissipation_is_never_positive(name, seed):
+    cfg, x, v = random_cloud(name, seed=seed)
+    _, _, _, power = viscous_acceleration(cfg, x, v)
+    assert power < 0
+
+
+@pytest.mark.parametrize("kappa, sign", [(0.0, -1), (0.02, -1), (-0.005, 1)])
+def test_bulk_second_law_bound_is_kappa_nonnegative(kappa, sign):
+    # uniform expansion v = c x: the SPH dissipation is -kappa (div v)^2 |Omega| (see viscosity/bulk.py), so MG +
+    # bulk obeys the second law for kappa >= 0 and violates it for kappa < 0; random fields at kappa = 0 too
+    cfg = periodic_case(2, 24, 2.0, {"model": "monaghan_gingold", "nu": 0.01, "bulk": {"kappa": kappa}},
+                        periodic=False)
+    x = build(cfg).pos
+    _, _, _, power = viscous_acceleration(cfg, x, 0.1 * (x - 0.5))
+    assert np.sign(power) == sign
+    if kappa == 0.0:
+        for seed in range(3):
+            v = np.random.default_rng(seed).normal(size=x.shape)
+            assert viscous_acceleration(cfg, x, v)[3] < 0
+
+
+def test_stated_viscosities():
+    cfg = config.load(CASES / "dam_break.yaml", ["viscosity={model: monaghan_gingold, nu: 1.0e-6}"])
+    line = viscosity_line(cfg, effective_of(cfg))
+    assert "nu = 1e-06" in line and "lambda = 0.001 Pa s" in line  # MG: lambda = mu
+    cfg = config.load(CASES / "dam_break.yaml", ["viscosity={model: morris, mu: 0.001}"])
+    assert "lambda = -0.001 Pa s" in viscosity_line(cfg, effective_of(cfg))  # Morris behaves as lambda = -mu
+    cfg = config.load(CASES / "dam_break.yaml", ["viscosity={model: monaghan_gingold, mu: 0.001, bulk: {kappa: 0.01}}"])
+    eff = effective_of(cfg)
+    assert eff.kappa == pytest.approx(0.01) and eff.lam == pytest.approx(0.01 - 2 * 0.001 / 2)
+
+
+def effective_of(cfg):
+    from taichi_sph.viscosity import REGISTRY, Context
+    ctx = Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
+    eff = REGISTRY[cfg.viscosity.model].effective(cfg.viscosity.params, ctx)
+    if cfg.viscosity.bulk is not None:
+        eff = eff.with_lambda(cfg.viscosity.bulk.second_viscosity(eff.mu, cfg.dim), ctx)
+    return eff
+
+
+@pytest.mark.parametrize("viscosity, message", [
+    ("{model: none, bulk: {kappa: 1.0}}", "use it with model: monaghan_gingold"),
+    ("{model: morris, nu: 1.0e-6, mu: 1.0e-3}", "give exactly one of nu (m^2/s) or mu (Pa s)"),
+    ("{model: monaghan_gingold}", "give exactly one of nu"),
+    ("{model: monaghan_gingold, nu: 1.0e-6, bulk: {kappa: 1.0, lambda: 1.0}}", "exactly one of kappa"),
+    ("{model: morris, nu: -1.0}", "viscosity.nu: expected a number >= 0"),
+])
+def test_viscosity_input_errors(viscosity, message):
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)").replace("^", r"\^")):
+        config.load(CASES / "dam_break.yaml", [f"viscosity={viscosity}"])
