@@ -69,7 +69,7 @@ class DomainConfig:
 
 @dataclass
 class InitialConfig:
-    type: Literal["rest", "hydrostatic", "taylor_green"] = "rest"
+    type: Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave"] = "rest"
     U: float = 1.0  # velocity amplitude of analytic fields
 
 
@@ -133,6 +133,8 @@ class FrontProbe:
 @dataclass
 class ProbesConfig:
     front: Optional[FrontProbe] = None
+    extensional: bool = False  # free-patch dissipation against 4 mu A0^2 |Omega| (initial.type: extensional)
+    acoustic_decay: bool = False  # fitted decay rate against (lambda + 2 mu) k^2 / (2 rho0)
 
 
 @dataclass

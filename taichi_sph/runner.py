@@ -8,8 +8,8 @@ import numpy as np
 import taichi as ti
 
 from . import config as config_mod
-from . import output, references
-from .particles import FLUID
+from . import output
+from .probes import make_probes
 from .render import FrameRenderer, write_legend
 from .scene import build
 from .solver import Solver
@@ -125,7 +125,7 @@ def run(cfg, out_dir, overwrite: bool = False, echo=print) -> RunResult:
         renderer = FrameRenderer(len(scene.pos), cfg.dim, *_view_box(cfg, scene), cfg.dx, cfg.output.image_size,
                                  cfg.output.renderer)
     diag = output.CsvLog(folder / "diagnostics.csv")
-    front = _FrontProbe(cfg, folder) if cfg.probes.front is not None else None
+    probes = make_probes(cfg, solver, folder)
     frames, snaps = _Schedule(cfg.output.frame_interval), _Schedule(cfg.output.snapshot_interval)
     n_total = len(scene.pos)
     frame_count, snap_count = 0, 0
@@ -145,8 +145,10 @@ def run(cfg, out_dir, overwrite: bool = False, echo=print) -> RunResult:
                     break
                 state = solver.p.state()
                 last_good = state
-                if front is not None:
-                    front.record(solver.t, state)
+                if probes:
+                    state["acc"] = solver.p.acc.to_numpy()
+                for probe in probes:
+                    probe.record(solver.t, row, state)
             if renderer is not None and frames.due(solver.t):
                 state = state or solver.p.state()
                 values, unit, vrange = _color_values(cfg, solver, state)
@@ -183,8 +185,8 @@ def run(cfg, out_dir, overwrite: bool = False, echo=print) -> RunResult:
         metrics.update(nu=solver.effective.nu, mu=solver.effective.mu, lambda_=solver.effective.lam,
                        kappa=solver.effective.kappa)
         metrics["Re"] = reynolds(cfg, solver.effective)
-    if front is not None:
-        metrics.update(front.finish())
+    for probe in probes:
+        metrics.update(probe.finish())
     if error:
         metrics["error"] = error
     output.write_metrics(folder / "metrics.json", metrics)
@@ -211,28 +213,3 @@ def _progress(solver, cfg, n_total: int, wall: float) -> str:
     eta = wall * (cfg.time.end - solver.t) / max(solver.t, 1e-30)
     return (f"t = {solver.t:.4g}/{cfg.time.end:g} s  step {solver.steps}  dt = {solver.dt:.3g} ({solver.dt_limit})  "
             f"{rate:.3g} particle-steps/s  ETA {eta:.0f} s")
-
-
-class _FrontProbe:
-    """Dam-break surge front: Z = (x_front - x_back) / a against T = t sqrt(2 |g| / a), written to front.csv."""
-
-    def __init__(self, cfg, folder: Path):
-        self.a, self.half_dx = cfg.probes.front.a, 0.5 * cfg.dx  # the surface lies dx/2 beyond the last centre
-        self.x0 = min(b.lo[0] for b in cfg.geometry.fluid)
-        g = np.linalg.norm(cfg.gravity) if cfg.gravity else 0.0
-        if g == 0:
-            raise config_mod.ConfigError("probes.front: the surge-front probe needs gravity")
-        self.scale = math.sqrt(2.0 * g / self.a)
-        self.log = output.CsvLog(folder / "front.csv")
-        self.T, self.Z = [], []
-
-    def record(self, t: float, state: dict) -> None:
-        x_front = float(state["pos"][state["kind"] == FLUID, 0].max()) + self.half_dx
-        T, Z = t * self.scale, (x_front - self.x0) / self.a
-        self.T.append(T)
-        self.Z.append(Z)
-        self.log.write({"t": t, "x_front": x_front, "T": T, "Z": Z})
-
-    def finish(self) -> dict:
-        self.log.close()
-        return references.front_errors(np.array(self.T), np.array(self.Z))

@@ -2,7 +2,9 @@
 
 Geometry primitives: fluid blocks filled on a lattice of spacing dx (particle centres at lo + (k + 1/2) dx) and a
 tank whose walls are ``layers`` lattice rows of dummy particles outside its box. Named initial fields:
-``rest``, ``hydrostatic`` (p = p_b + rho0 |g| (y_top - y) in each block) and ``taylor_green``.
+``rest``, ``hydrostatic`` (p = p_b + rho0 |g| (y_top - y) in each block), ``taylor_green``, ``extensional``
+(u = U (x - x_c), v = -U (y - y_c) about the centre of the fluid) and ``acoustic_wave`` (u = U sin(k (x - x_lo)),
+k = 2 pi / domain length, rho = rho0: a standing acoustic wave).
 """
 from __future__ import annotations
 
@@ -92,6 +94,11 @@ def _domain(cfg: CaseConfig, pts: np.ndarray):
     n = cfg.dim
     periodic = tuple(cfg.domain.periodic or [False] * n)
     if cfg.domain.lo is not None:
+        for axis in range(n):
+            cells = (cfg.domain.hi[axis] - cfg.domain.lo[axis]) / cfg.dx
+            if periodic[axis] and abs(cells - round(cells)) > 1e-6:
+                raise ConfigError(f"domain: periodic axis {axis} is {cells:.4g} dx long; it must be a whole number "
+                                  f"of dx, or the lattice leaves a gap at the periodic seam")
         return np.asarray(cfg.domain.lo, float), np.asarray(cfg.domain.hi, float), periodic
     support = Q_MAX[cfg.kernel.type] * cfg.h
     lo = pts.min(axis=0) - support
@@ -118,4 +125,12 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
         vel[:, 0] = -init.U * np.cos(k * X) * np.sin(k * Y)
         vel[:, 1] = init.U * np.sin(k * X) * np.cos(k * Y)
         p = p_b - 0.25 * rho0 * init.U**2 * (np.cos(2 * k * X) + np.cos(2 * k * Y))
+    elif init.type == "extensional":
+        if cfg.dim != 2:
+            raise ConfigError("initial.type: 'extensional' is 2-D")
+        centre = 0.5 * (x.min(axis=0) + x.max(axis=0))
+        vel[:, 0] = init.U * (x[:, 0] - centre[0])
+        vel[:, 1] = -init.U * (x[:, 1] - centre[1])
+    elif init.type == "acoustic_wave":
+        vel[:, 0] = init.U * np.sin(2.0 * math.pi * (x[:, 0] - lo[0]) / (hi[0] - lo[0]))
     return p, vel
