@@ -6,8 +6,8 @@ from pathlib import Path
 from . import config
 
 
-def _case_args(p):
-    p.add_argument("case", help="case file (YAML)")
+def _case_args(p, optional: bool = False):
+    p.add_argument("case", nargs="?" if optional else None, help="case file (YAML)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a case key, e.g. --set viscosity.alpha=0.01 (repeatable)")
     p.add_argument("--arch", choices=["cpu", "gpu"], help="override the case's arch")
@@ -17,7 +17,8 @@ def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="taichi-sph", description="Weakly-compressible SPH with verified viscous terms")
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a case headless: frames, diagnostics, snapshots, metrics")
-    _case_args(run)
+    _case_args(run, optional=True)
+    run.add_argument("--resume", metavar="RUN_DIR", help="continue a stopped run from its latest snapshot")
     run.add_argument("--out", help="run folder (default runs/<case name>); an existing one is never overwritten")
     run.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
     check = sub.add_parser("check", help="validate a case and print what it will compute")
@@ -45,19 +46,29 @@ def main(argv=None) -> int:
             return _list(Path(args.folder))
         if args.command == "verify":
             return _verify(args)
-        cfg = _load(args)
-        if args.command == "check":
-            return _check(cfg)
-        from .runner import SimulationError, run
-        try:
-            run(cfg, args.out or Path("runs") / cfg.name, overwrite=args.overwrite)
-        except SimulationError as err:
-            print(f"taichi-sph: run failed: {err}", file=sys.stderr)
-            return 2
-        return 0
+        if args.command == "run":
+            return _run(args)
+        return _check(_load(args))
     except config.ConfigError as err:
         print(f"taichi-sph: error: {err}", file=sys.stderr)
         return 1
+
+
+def _run(args) -> int:
+    from .runner import SimulationError, resume, run
+    if (args.case is None) == (args.resume is None):
+        raise config.ConfigError("run: give a case file, or --resume RUN_DIR")
+    try:
+        if args.resume:
+            overrides = list(args.overrides) + ([f"arch={args.arch}"] if args.arch else [])
+            result = resume(Path(args.resume), overrides)
+        else:
+            cfg = _load(args)
+            result = run(cfg, args.out or Path("runs") / cfg.name, overwrite=args.overwrite)
+    except SimulationError as err:
+        print(f"taichi-sph: run failed: {err}", file=sys.stderr)
+        return 2
+    return 130 if result.metrics["status"] == "interrupted" else 0
 
 
 def _check(cfg) -> int:

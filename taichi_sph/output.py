@@ -30,16 +30,17 @@ def unique_folder(path: Path, overwrite: bool = False) -> Path:
 class CsvLog:
     """Rows of a dict, header from the first row, flushed as written so a crash loses nothing."""
 
-    def __init__(self, path: Path):
-        self.path = path
+    def __init__(self, path: Path, append: bool = False):
+        self.path, self.append = path, append and path.is_file()
         self._file = None
         self._writer = None
 
     def write(self, row: dict) -> None:
         if self._writer is None:
-            self._file = open(self.path, "w", newline="")
+            self._file = open(self.path, "a" if self.append else "w", newline="")
             self._writer = csv.DictWriter(self._file, fieldnames=list(row))
-            self._writer.writeheader()
+            if not self.append:
+                self._writer.writeheader()
         self._writer.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
         self._file.flush()
 
@@ -48,9 +49,9 @@ class CsvLog:
             self._file.close()
 
 
-def write_snapshot(path: Path, state: dict, pressure: np.ndarray, t: float, step: int) -> None:
+def write_snapshot(path: Path, data: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, **state, p=pressure, t=t, step=step)
+    np.savez_compressed(path, **data)
 
 
 def write_metrics(path: Path, metrics: dict) -> None:

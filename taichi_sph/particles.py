@@ -39,10 +39,14 @@ class Particles:
                        (self.mass, self._tmp_scalar), (self.kind, self._tmp_kind)):
             self._gather(f, tmp, order)
 
+    @property
+    def real(self):
+        """The numpy dtype of the real-valued fields."""
+        return np.float64 if self.dtype == ti.f64 else np.float32
+
     def load(self, state: dict) -> None:
-        real = np.float64 if self.dtype == ti.f64 else np.float32
         for name in STATE:
-            getattr(self, name).from_numpy(np.asarray(state[name], dtype=np.int8 if name == "kind" else real))
+            getattr(self, name).from_numpy(np.asarray(state[name], dtype=np.int8 if name == "kind" else self.real))
 
     def state(self) -> dict:
         return {name: getattr(self, name).to_numpy() for name in STATE}

@@ -1,5 +1,6 @@
 """A headless run: config -> scene -> solver -> run folder (frames, diagnostics, snapshots, metrics)."""
 import math
+import signal
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -112,90 +113,177 @@ def _color_values(cfg, solver, state):
     return values, unit, cfg.output.color_range or default
 
 
-def run(cfg, out_dir, overwrite: bool = False, echo=print) -> RunResult:
-    scene, solver = make_solver(cfg)
-    folder = output.unique_folder(Path(out_dir), overwrite)
-    (folder / "config.yaml").write_text(config_mod.dump(cfg))
-    for line in describe(cfg, scene, solver):
-        echo(line)
-    echo(f"run folder: {folder}")
+class Run:
+    """One run in its folder: the step loop with diagnostics, probes, frames and snapshots.
 
-    renderer = None
-    if cfg.output.frame_interval is not None:
-        renderer = FrameRenderer(len(scene.pos), cfg.dim, *_view_box(cfg, scene), cfg.dx, cfg.output.image_size,
-                                 cfg.output.renderer)
-    diag = output.CsvLog(folder / "diagnostics.csv")
-    probes = make_probes(cfg, solver, folder)
-    frames, snaps = _Schedule(cfg.output.frame_interval), _Schedule(cfg.output.snapshot_interval)
-    n_total = len(scene.pos)
-    frame_count, snap_count = 0, 0
-    wall0 = time.perf_counter()
-    last_progress = wall0
-    last_good = solver.p.state()
-    error = None
-    try:
-        while True:
-            state = None
-            if solver.steps % cfg.output.diagnostics_every == 0 or solver.t >= cfg.time.end:
-                row = solver.diagnostics()
-                diag.write(row)
-                problem = solver.health() or _limits_crossed(cfg.stop_if, solver, row)
-                if problem is not None:
-                    error = problem
-                    break
-                state = solver.p.state()
-                last_good = state
-                if probes:
-                    state["acc"] = solver.p.acc.to_numpy()
-                for probe in probes:
-                    probe.record(solver.t, row, state)
-            if renderer is not None and frames.due(solver.t):
-                state = state or solver.p.state()
-                values, unit, vrange = _color_values(cfg, solver, state)
-                if frame_count == 0:
-                    write_legend(folder / "frames", cfg.output.color_by, unit, vrange, renderer.backend)
-                renderer.render(solver.p.pos, solver.p.kind, values, vrange,
-                                folder / "frames" / f"frame_{frame_count:05d}.png")
-                frame_count += 1
-            if snaps.due(solver.t):
-                state = state or solver.p.state()
-                output.write_snapshot(folder / "snapshots" / f"snap_{snap_count:05d}.npz", state,
-                                      solver.pressure(state["rho"]), solver.t, solver.steps)
-                snap_count += 1
-            if solver.t >= cfg.time.end - 1e-12:
-                break
-            solver.step(max_dt=cfg.time.end - solver.t)
-            now = time.perf_counter()
-            if now - last_progress >= cfg.output.progress_interval:
-                last_progress = now
-                echo(_progress(solver, cfg, n_total, now - wall0))
-    except KeyboardInterrupt:
-        error = "interrupted by the user"
-    finally:
-        diag.close()
-    wall = time.perf_counter() - wall0
-    final = last_good if error else solver.p.state()
-    output.write_snapshot(folder / "snapshots" / ("last_good.npz" if error else "final.npz"), final,
-                          solver.pressure(final["rho"]), solver.t, solver.steps)
-    metrics = {"case": cfg.name, "viscous_model": cfg.viscosity.model, "dim": cfg.dim, "dx": cfg.dx,
-               "h": cfg.h, "particles": n_total, "fluid_particles": scene.n_fluid, "steps": solver.steps,
-               "t_end": solver.t, "wall_s": wall, "particle_steps_per_s": n_total * solver.steps / max(wall, 1e-9),
-               "frames": frame_count, "status": "failed" if error else "ok"}
-    if solver.effective is not None:
-        metrics.update(nu=solver.effective.nu, mu=solver.effective.mu, lambda_=solver.effective.lam,
-                       kappa=solver.effective.kappa)
-        metrics["Re"] = reynolds(cfg, solver.effective)
-    for probe in probes:
-        metrics.update(probe.finish())
-    if error:
-        metrics["error"] = error
-    output.write_metrics(folder / "metrics.json", metrics)
-    if error:
-        raise SimulationError(f"{error}; run stopped at step {solver.steps}. Last good state: "
-                              f"{folder / 'snapshots' / 'last_good.npz'}; diagnostics kept in {folder / 'diagnostics.csv'}")
-    echo(f"done: {solver.steps} steps, {wall:.1f} s wall, {metrics['particle_steps_per_s']:.3g} particle-steps/s, "
-         f"{frame_count} frames in {folder / 'frames'}")
-    return RunResult(folder=folder, metrics=metrics)
+    Every snapshot holds the full solver state (rates included), so a run continues from any of them bit for bit
+    on the same machine and settings. SIGINT and SIGTERM stop it after the current step with a snapshot.
+    """
+
+    def __init__(self, cfg, folder: Path, echo=print, resume_from: Path | None = None):
+        self.cfg, self.folder, self.echo = cfg, folder, echo
+        self.scene, self.solver = make_solver(cfg)
+        self.resumed = resume_from is not None
+        self.frames, self.snaps = _Schedule(cfg.output.frame_interval), _Schedule(cfg.output.snapshot_interval)
+        self.frame_count = self.snap_count = 0
+        if resume_from is not None:
+            self._restore(resume_from)
+        else:
+            (folder / "config.yaml").write_text(config_mod.dump(cfg))
+        for line in describe(cfg, self.scene, self.solver):
+            echo(line)
+        echo(f"run folder: {folder}" + (f" (resumed from {resume_from.name}, t = {self.solver.t:.6g})"
+                                        if self.resumed else ""))
+        self.renderer = None
+        if cfg.output.frame_interval is not None:
+            self.renderer = FrameRenderer(len(self.scene.pos), cfg.dim, *_view_box(cfg, self.scene), cfg.dx,
+                                          cfg.output.image_size, cfg.output.renderer)
+        self.diag = output.CsvLog(folder / "diagnostics.csv", append=self.resumed)
+        self.probes = make_probes(cfg, self.solver, folder, resume=self.resumed)
+        self.signal = None
+
+    # ------------------------------------------------------------ state
+    def _checkpoint(self, name: str) -> Path:
+        path = self.folder / "snapshots" / name
+        state = self.solver.checkpoint()
+        output.write_snapshot(path, {**state, "p": self.solver.pressure(state["rho"]),
+                                     "frame_count": self.frame_count, "snap_count": self.snap_count,
+                                     "next_frame": self.frames.next, "next_snapshot": self.snaps.next})
+        return path
+
+    def _restore(self, path: Path) -> None:
+        data = dict(np.load(path))
+        self.solver.restore(data)
+        self.frame_count, self.snap_count = int(data["frame_count"]), int(data["snap_count"])
+        self.frames.next, self.snaps.next = float(data["next_frame"]), float(data["next_snapshot"])
+
+    # ------------------------------------------------------------ loop
+    def _on_signal(self, signum, frame):
+        self.signal = signum
+
+    def loop(self, max_steps: int | None = None) -> str:
+        """Step to time.end; 'done', 'failed' (self.error says why) or 'interrupted' (signal or max_steps)."""
+        cfg, solver = self.cfg, self.solver
+        handlers = {sig: signal.signal(sig, self._on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+        self.wall0 = time.perf_counter()
+        self.steps0, self.t0 = solver.steps, solver.t
+        last_progress, taken = self.wall0, 0
+        self.last_good, self.error = None, None
+        first = True
+        try:
+            while True:
+                state = None
+                logged_before = first and self.resumed  # the interrupted run wrote this row already
+                if not logged_before and (solver.steps % cfg.output.diagnostics_every == 0
+                                          or solver.t >= cfg.time.end):
+                    state = self._diagnose()
+                    if self.error:
+                        return "failed"
+                first = False
+                self._outputs(state)
+                if solver.t >= cfg.time.end - 1e-12:
+                    return "done"
+                if self.signal is not None or (max_steps is not None and taken >= max_steps):
+                    return "interrupted"
+                solver.step(max_dt=cfg.time.end - solver.t)
+                taken += 1
+                now = time.perf_counter()
+                if now - last_progress >= cfg.output.progress_interval:
+                    last_progress = now
+                    self.echo(_progress(solver, cfg, len(self.scene.pos), now - self.wall0,
+                                        solver.steps - self.steps0, self.t0))
+        finally:
+            for sig, handler in handlers.items():
+                signal.signal(sig, handler)
+            self.diag.close()
+
+    def _diagnose(self):
+        solver = self.solver
+        row = solver.diagnostics()
+        self.diag.write(row)
+        state = solver.checkpoint()
+        self.error = solver.health(state) or _limits_crossed(self.cfg.stop_if, solver, row)
+        if self.error:
+            return None
+        self.last_good = state
+        for probe in self.probes:
+            probe.record(solver.t, row, state)
+        return state
+
+    def _outputs(self, state) -> None:
+        solver, cfg = self.solver, self.cfg
+        if self.renderer is not None and self.frames.due(solver.t):
+            state = state or solver.p.state()
+            values, unit, vrange = _color_values(cfg, solver, state)
+            if self.frame_count == 0:
+                write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend)
+            self.renderer.render(solver.p.pos, solver.p.kind, values, vrange,
+                                 self.folder / "frames" / f"frame_{self.frame_count:05d}.png")
+            self.frame_count += 1
+        if self.snaps.due(solver.t):
+            self.snap_count += 1
+            self._checkpoint(f"snap_{self.snap_count - 1:05d}.npz")
+
+    # ------------------------------------------------------------ end
+    def finish(self, status: str) -> RunResult:
+        cfg, solver = self.cfg, self.solver
+        wall = time.perf_counter() - self.wall0
+        steps = solver.steps - self.steps0
+        if status == "failed":
+            state = self.last_good
+            if state is not None:
+                output.write_snapshot(self.folder / "snapshots" / "last_good.npz",
+                                      {**state, "p": solver.pressure(state["rho"])})
+        else:
+            saved = self._checkpoint("final.npz" if status == "done" else "interrupted.npz")
+        metrics = {"case": cfg.name, "viscous_model": cfg.viscosity.model, "dim": cfg.dim, "dx": cfg.dx,
+                   "h": cfg.h, "particles": len(self.scene.pos), "fluid_particles": self.scene.n_fluid,
+                   "steps": solver.steps, "t_end": solver.t, "wall_s": wall,
+                   "particle_steps_per_s": len(self.scene.pos) * steps / max(wall, 1e-9),
+                   "frames": self.frame_count, "status": {"done": "ok"}.get(status, status)}
+        if solver.effective is not None:
+            metrics.update(nu=solver.effective.nu, mu=solver.effective.mu, lambda_=solver.effective.lam,
+                           kappa=solver.effective.kappa, Re=reynolds(cfg, solver.effective))
+        for probe in self.probes:
+            metrics.update(probe.finish())
+        if self.error:
+            metrics["error"] = self.error
+        output.write_metrics(self.folder / "metrics.json", metrics)
+        if status == "failed":
+            raise SimulationError(f"{self.error}; run stopped at step {solver.steps}. Last good state: "
+                                  f"{self.folder / 'snapshots' / 'last_good.npz'}; diagnostics kept in "
+                                  f"{self.folder / 'diagnostics.csv'}")
+        if status == "interrupted":
+            self.echo(f"stopped at t = {solver.t:.6g} (step {solver.steps}); state saved in {saved}. "
+                      f"Continue with: taichi-sph run --resume {self.folder}")
+        else:
+            self.echo(f"done: {steps} steps, {wall:.1f} s wall, {metrics['particle_steps_per_s']:.3g} "
+                      f"particle-steps/s, {self.frame_count} frames in {self.folder / 'frames'}")
+        return RunResult(folder=self.folder, metrics=metrics)
+
+
+def run(cfg, out_dir, overwrite: bool = False, echo=print, max_steps: int | None = None) -> RunResult:
+    """Run a case into a new run folder (never an existing one, unless overwrite)."""
+    folder = output.unique_folder(Path(out_dir), overwrite)
+    job = Run(cfg, folder, echo)
+    return job.finish(job.loop(max_steps))
+
+
+def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None) -> RunResult:
+    """Continue a run from its latest snapshot, writing on into the same folder."""
+    folder = Path(folder)
+    if not (folder / "config.yaml").is_file():
+        raise config_mod.ConfigError(f"--resume {folder}: not a run folder (no config.yaml)")
+    cfg = config_mod.load(folder / "config.yaml", list(overrides))
+    latest = None
+    for path in folder.glob("snapshots/*.npz"):
+        with np.load(path) as data:
+            if "acc" in data and (latest is None or int(data["steps"]) > latest[0]):
+                latest = (int(data["steps"]), path)
+    if latest is None:
+        raise config_mod.ConfigError(f"--resume {folder}: no snapshot to continue from")
+    job = Run(cfg, folder, echo, resume_from=latest[1])
+    return job.finish(job.loop(max_steps))
 
 
 def _limits_crossed(stop, solver, row):
@@ -208,8 +296,8 @@ def _limits_crossed(stop, solver, row):
     return None
 
 
-def _progress(solver, cfg, n_total: int, wall: float) -> str:
-    rate = n_total * solver.steps / wall
-    eta = wall * (cfg.time.end - solver.t) / max(solver.t, 1e-30)
+def _progress(solver, cfg, n_total: int, wall: float, steps: int, t0: float) -> str:
+    rate = n_total * steps / wall
+    eta = wall * (cfg.time.end - solver.t) / max(solver.t - t0, 1e-30)
     return (f"t = {solver.t:.4g}/{cfg.time.end:g} s  step {solver.steps}  dt = {solver.dt:.3g} ({solver.dt_limit})  "
             f"{rate:.3g} particle-steps/s  ETA {eta:.0f} s")

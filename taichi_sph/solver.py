@@ -254,12 +254,30 @@ class Solver:
                 "dissipation_power": float(self.power[None]), "dissipated": float(self.dissipated[None]),
                 "max_speed": vmax, "max_density_deviation": drho}
 
+    def checkpoint(self) -> dict:
+        """Everything the next step reads: the state, its rates and the clocks (a resume is bit for bit)."""
+        data = {**self.p.state(), "acc": self.p.acc.to_numpy(), "drho": self.p.drho.to_numpy(),
+                "t": self.t, "steps": self.steps, "dt0": self.dt0, "dissipated": float(self.dissipated[None])}
+        if self.diffusion is not None and self.diffusion.renormalised:
+            data["grad_rho"] = self.diffusion.grad_rho.to_numpy()
+        return data
+
+    def restore(self, data: dict) -> None:
+        self.p.load(data)
+        self.p.acc.from_numpy(np.asarray(data["acc"], dtype=self.p.real))
+        self.p.drho.from_numpy(np.asarray(data["drho"], dtype=self.p.real))
+        if "grad_rho" in data:
+            self.diffusion.grad_rho.from_numpy(np.asarray(data["grad_rho"], dtype=self.p.real))
+        self.t, self.steps, self.dt0 = float(data["t"]), int(data["steps"]), float(data["dt0"])
+        self.dissipated[None] = float(data["dissipated"])
+        self._sort()  # the cell lists of the saved positions (already in cell order: the permutation is the identity)
+
     def pressure(self, rho: np.ndarray) -> np.ndarray:
         return self.eos.c0**2 * (rho - self.eos.rho0) + self.eos.p_b
 
-    def health(self):
-        """None when the state is usable, else a message naming the first bad particle and quantity."""
-        state = self.p.state()
+    def health(self, state: dict):
+        """None when ``state`` (this solver's, just read) is usable, else a message naming the first bad particle
+        and quantity."""
         for name in ("pos", "vel", "rho"):
             bad = ~np.isfinite(state[name].reshape(len(state[name]), -1)).all(axis=1)
             if bad.any():

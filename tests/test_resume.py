@@ -1,0 +1,63 @@
+"""No data lost: an interrupted run resumes bit for bit; SIGINT stops after the current step with a snapshot."""
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from taichi_sph import config
+from taichi_sph.output import read_csv
+from taichi_sph.runner import resume, run
+
+from conftest import CASES, ROOT
+
+QUICK = ["params.a_over_dx=12", "time.end=0.04", "output.frame_interval=0.01", "output.snapshot_interval=0.02"]
+
+
+def test_interrupted_and_resumed_run_matches_the_uninterrupted_one(tmp_path):
+    cfg = config.load(CASES / "dam_break.yaml", QUICK)
+    quiet = dict(echo=lambda *a: None)
+    whole = run(cfg, tmp_path / "whole", **quiet)
+    part = run(cfg, tmp_path / "part", max_steps=137, **quiet)
+    assert part.metrics["status"] == "interrupted"
+    assert (tmp_path / "part" / "snapshots" / "interrupted.npz").is_file()
+    rest = resume(tmp_path / "part", **quiet)
+    assert rest.metrics["status"] == "ok" and rest.metrics["steps"] == whole.metrics["steps"]
+    a = np.load(tmp_path / "whole" / "snapshots" / "final.npz")
+    b = np.load(tmp_path / "part" / "snapshots" / "final.npz")
+    for name in ("pos", "vel", "rho", "acc", "drho", "t"):
+        assert np.array_equal(a[name], b[name]), name  # bit for bit on the CPU
+    # every output continues where it stopped: same frames, diagnostics rows and front samples
+    for folder in ("whole", "part"):
+        assert len(list((tmp_path / folder / "frames").glob("frame_*.png"))) == whole.metrics["frames"]
+    da, db = read_csv(tmp_path / "whole" / "diagnostics.csv"), read_csv(tmp_path / "part" / "diagnostics.csv")
+    assert np.array_equal(da["step"], db["step"]) and np.allclose(da["kinetic"], db["kinetic"], rtol=1e-12)
+    fa, fb = read_csv(tmp_path / "whole" / "front.csv"), read_csv(tmp_path / "part" / "front.csv")
+    assert np.array_equal(fa["Z"], fb["Z"])
+    assert rest.metrics["front_error_mean"] == whole.metrics["front_error_mean"]
+
+
+def test_sigint_stops_with_a_snapshot_and_says_how_to_resume(tmp_path):
+    out = tmp_path / "db"
+    cmd = [sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out", str(out),
+           "--set", "params.a_over_dx=12", "--set", "time.end=0.3", "--set", "output.progress_interval=0.1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    for line in proc.stdout:  # wait until it is stepping
+        if "particle-steps/s" in line:
+            break
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert f"taichi-sph run --resume {out}" in stdout
+    assert "Traceback" not in stderr
+    snap = np.load(out / "snapshots" / "interrupted.npz")
+    assert 0 < float(snap["t"]) < 0.3
+    assert read_csv(out / "diagnostics.csv")["t"].max() <= float(snap["t"])
+    start = time.perf_counter()
+    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out), "--set", "time.end=0.1"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "resumed from interrupted.npz" in res.stdout
+    assert float(np.load(out / "snapshots" / "final.npz")["t"]) >= 0.1 or float(snap["t"]) >= 0.1
+    assert time.perf_counter() - start > 0  # (no wall-time assertion: it only has to finish)
