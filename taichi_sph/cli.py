@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 from . import config
+from .output import OutputError
 
 
 def _case_args(p, optional: bool = False):
@@ -49,7 +50,7 @@ def main(argv=None) -> int:
         if args.command == "run":
             return _run(args)
         return _check(_load(args))
-    except config.ConfigError as err:
+    except (config.ConfigError, OutputError) as err:
         print(f"taichi-sph: error: {err}", file=sys.stderr)
         return 1
 

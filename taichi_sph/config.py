@@ -352,16 +352,50 @@ def apply_override(raw: dict, assignment: str) -> None:
 
 
 def load_raw(path: str | Path) -> dict:
-    path = Path(path)
+    return _read(Path(path))[0]
+
+
+def _read(path: Path):
+    """The raw mapping of a case file and the line of every key path in it."""
     if not path.is_file():
         raise ConfigError(f"{path}: no such case file")
+    text = path.read_text()
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.safe_load(text)
+        node = yaml.compose(text)
     except yaml.YAMLError as err:
-        raise ConfigError(f"{path}: malformed YAML: {err}") from None
+        mark = getattr(err, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}" if mark is not None else str(path)
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise ConfigError(f"{where}: malformed YAML: {problem}") from None
     if not isinstance(raw, dict):
-        raise ConfigError(f"{path}: a case file must be a mapping of sections")
-    return raw
+        raise ConfigError(f"{path}: a case file must be a mapping of sections, got {type(raw).__name__}")
+    lines: dict[str, int] = {}
+    _key_lines(node, "", lines)
+    return raw, lines
+
+
+def _key_lines(node, prefix: str, lines: dict) -> None:
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            path = f"{prefix}.{key.value}" if prefix else str(key.value)
+            lines[path] = key.start_mark.line + 1
+            _key_lines(value, path, lines)
+    elif isinstance(node, yaml.SequenceNode):
+        for k, value in enumerate(node.value):
+            path = f"{prefix}.{k}"
+            lines[path] = value.start_mark.line + 1
+            _key_lines(value, path, lines)
+
+
+def _line_of(message: str, lines: dict) -> int | None:
+    """Line of the longest key path that the message starts with."""
+    path = message.split(":", 1)[0].strip()
+    while path:
+        if path in lines:
+            return lines[path]
+        path = path.rpartition(".")[0]
+    return None
 
 
 def from_raw(raw: dict) -> CaseConfig:
@@ -377,13 +411,15 @@ def from_raw(raw: dict) -> CaseConfig:
 
 
 def load(path: str | Path, overrides: list[str] = ()) -> CaseConfig:
-    raw = load_raw(path)
+    """A validated case. Errors read ``FILE:LINE: key.path: what is wrong (the value, what was expected)``."""
+    raw, lines = _read(Path(path))
     for assignment in overrides:
         apply_override(raw, assignment)
     try:
         return from_raw(raw)
     except ConfigError as err:
-        raise ConfigError(f"{path}: {err}") from None
+        line = None if any(str(err).startswith(o.split("=", 1)[0]) for o in overrides) else _line_of(str(err), lines)
+        raise ConfigError(f"{path}:{line}: {err}" if line else f"{path}: {err}") from None
 
 
 def to_dict(cfg: CaseConfig) -> dict:
@@ -443,6 +479,7 @@ def validate(cfg: CaseConfig) -> None:
         raise ConfigError("domain.periodic: a periodic axis needs domain.lo and domain.hi")
     if d.lo is not None:
         _box(d.lo, d.hi, n, "domain")
+    _geometry(cfg)
     _positive(cfg.stop_if.density_deviation, "stop_if.density_deviation")
     _positive(cfg.stop_if.dt_fraction, "stop_if.dt_fraction")
     if cfg.output.color_range is not None and len(cfg.output.color_range) != 2:
@@ -453,6 +490,30 @@ def validate(cfg: CaseConfig) -> None:
             bulk_term.check(cfg.viscosity.bulk, "viscosity.bulk")
     except ValueError as err:
         raise ConfigError(str(err)) from None
+
+
+def _geometry(cfg: CaseConfig) -> None:
+    n, dx, tank, d = cfg.dim, cfg.dx, cfg.geometry.tank, cfg.domain
+    for k, block in enumerate(cfg.geometry.fluid):
+        path = f"geometry.fluid.{k}"
+        side = min(block.hi[a] - block.lo[a] for a in range(n))
+        if dx > side:
+            raise ConfigError(f"dx: {dx:g} is larger than {path} (smallest side {side:g}); expected dx <= {side:g}")
+        if tank is not None and any(block.lo[a] < tank.lo[a] or block.hi[a] > tank.hi[a] for a in range(n)):
+            raise ConfigError(f"{path}: block {block.lo} .. {block.hi} lies outside geometry.tank "
+                              f"{tank.lo} .. {tank.hi}")
+        if d.lo is not None and any(block.lo[a] < d.lo[a] or block.hi[a] > d.hi[a] for a in range(n)):
+            raise ConfigError(f"{path}: block {block.lo} .. {block.hi} lies outside the domain {d.lo} .. {d.hi}")
+    for axis, periodic in enumerate(d.periodic or []):
+        cells = (d.hi[axis] - d.lo[axis]) / dx
+        if periodic and abs(cells - round(cells)) > 1e-6:
+            raise ConfigError(f"domain.hi: periodic axis {axis} is {cells:.4g} dx long; expected a whole number of "
+                              f"dx, or the lattice leaves a gap at the periodic seam")
+    kind = cfg.initial.type
+    if kind == "hydrostatic" and cfg.gravity is None:
+        raise ConfigError("initial.type: 'hydrostatic' needs gravity")
+    if kind in ("taylor_green", "extensional") and n != 2:
+        raise ConfigError(f"initial.type: {kind!r} is 2-D, the case has dim = {n}")
 
 
 def _positive(value: float, path: str) -> None:

@@ -11,8 +11,25 @@ from pathlib import Path
 import numpy as np
 
 
+class OutputError(OSError):
+    """The run folder cannot take the run's output."""
+
+
+def check_space(path: Path, need_bytes: float) -> None:
+    """Fail before the run when the disk under ``path`` cannot hold about ``need_bytes``."""
+    free = shutil.disk_usage(path).free
+    if free < need_bytes:
+        raise OutputError(f"{path}: {free / 1e6:.0f} MB free, the run's output needs about {need_bytes / 1e6:.0f} MB")
+
+
 def unique_folder(path: Path, overwrite: bool = False) -> Path:
-    path = Path(path)
+    try:
+        return _unique_folder(Path(path), overwrite)
+    except OSError as err:
+        raise OutputError(f"{path}: cannot write the run folder ({err.strerror or err})") from None
+
+
+def _unique_folder(path: Path, overwrite: bool) -> Path:
     if path.exists() and any(path.iterdir()):
         if overwrite:
             shutil.rmtree(path)
@@ -24,6 +41,9 @@ def unique_folder(path: Path, overwrite: bool = False) -> Path:
             print(f"[taichi-sph] {path} exists and is not empty: writing to {new} (use --overwrite to replace it)")
             path = new
     path.mkdir(parents=True, exist_ok=True)
+    probe = path / ".write_test"
+    probe.write_text("")
+    probe.unlink()
     return path
 
 

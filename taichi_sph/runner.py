@@ -265,8 +265,18 @@ class Run:
 def run(cfg, out_dir, overwrite: bool = False, echo=print, max_steps: int | None = None) -> RunResult:
     """Run a case into a new run folder (never an existing one, unless overwrite)."""
     folder = output.unique_folder(Path(out_dir), overwrite)
+    output.check_space(folder, _output_bytes(cfg))
     job = Run(cfg, folder, echo)
     return job.finish(job.loop(max_steps))
+
+
+def _output_bytes(cfg) -> float:
+    """A generous estimate of what a run writes: snapshots of ~100 bytes a particle per dimension, 200 kB frames."""
+    n = sum(int(np.prod([round((b.hi[a] - b.lo[a]) / cfg.dx) for a in range(cfg.dim)])) for b in cfg.geometry.fluid)
+    end = cfg.time.end
+    snaps = 2 + (end / cfg.output.snapshot_interval if cfg.output.snapshot_interval else 0)
+    frames = 1 + end / cfg.output.frame_interval if cfg.output.frame_interval else 0
+    return snaps * 2 * n * 50 * cfg.dim + frames * 2e5
 
 
 def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None) -> RunResult:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import CaseConfig, ConfigError
+from .config import CaseConfig
 from .kernels import Q_MAX
 from .particles import FLUID, WALL
 
@@ -71,15 +71,7 @@ def build(cfg: CaseConfig) -> Scene:
     fluid = np.concatenate(blocks)
     tops = np.concatenate([np.full(len(p), b.hi[1]) for p, b in zip(blocks, cfg.geometry.fluid)])
     walls = tank_walls(cfg) if cfg.geometry.tank is not None else np.zeros((0, n))
-    if cfg.geometry.tank is not None:
-        t = cfg.geometry.tank
-        outside = ~np.all((fluid > np.asarray(t.lo)) & (fluid < np.asarray(t.hi)), axis=1)
-        if outside.any():
-            k = int(np.argmax(outside))
-            raise ConfigError(f"geometry.fluid: particle at {fluid[k].tolist()} lies outside geometry.tank")
     lo, hi, periodic = _domain(cfg, np.concatenate([fluid, walls]))
-    if np.any(fluid < lo) or np.any(fluid >= hi):
-        raise ConfigError("geometry.fluid: a fluid block lies outside the domain")
 
     p, vel = _initial(cfg, fluid, tops, lo, hi)
     rho_f = rho0 + (p - cfg.fluid.p_b) / cfg.fluid.c0**2
@@ -94,11 +86,6 @@ def _domain(cfg: CaseConfig, pts: np.ndarray):
     n = cfg.dim
     periodic = tuple(cfg.domain.periodic or [False] * n)
     if cfg.domain.lo is not None:
-        for axis in range(n):
-            cells = (cfg.domain.hi[axis] - cfg.domain.lo[axis]) / cfg.dx
-            if periodic[axis] and abs(cells - round(cells)) > 1e-6:
-                raise ConfigError(f"domain: periodic axis {axis} is {cells:.4g} dx long; it must be a whole number "
-                                  f"of dx, or the lattice leaves a gap at the periodic seam")
         return np.asarray(cfg.domain.lo, float), np.asarray(cfg.domain.hi, float), periodic
     support = Q_MAX[cfg.kernel.type] * cfg.h
     lo = pts.min(axis=0) - support
@@ -114,20 +101,14 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
     vel = np.zeros_like(x)
     p = np.full(len(x), p_b)
     if init.type == "hydrostatic":
-        if cfg.gravity is None:
-            raise ConfigError("initial.type: 'hydrostatic' needs gravity")
         p = p_b + rho0 * abs(cfg.gravity[1]) * (tops - x[:, 1])
     elif init.type == "taylor_green":
-        if cfg.dim != 2:
-            raise ConfigError("initial.type: 'taylor_green' is 2-D")
         k = 2.0 * math.pi / (hi[0] - lo[0])
         X, Y = x[:, 0] - lo[0], x[:, 1] - lo[1]
         vel[:, 0] = -init.U * np.cos(k * X) * np.sin(k * Y)
         vel[:, 1] = init.U * np.sin(k * X) * np.cos(k * Y)
         p = p_b - 0.25 * rho0 * init.U**2 * (np.cos(2 * k * X) + np.cos(2 * k * Y))
     elif init.type == "extensional":
-        if cfg.dim != 2:
-            raise ConfigError("initial.type: 'extensional' is 2-D")
         centre = 0.5 * (x.min(axis=0) + x.max(axis=0))
         vel[:, 0] = init.U * (x[:, 0] - centre[0])
         vel[:, 1] = -init.U * (x[:, 1] - centre[1])

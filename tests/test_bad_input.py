@@ -1,0 +1,104 @@
+"""Bad input: one clear line naming the file, the line, the key path, the value and what was expected."""
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from taichi_sph import config
+from taichi_sph.config import ConfigError
+
+from conftest import CASES, ROOT
+
+DAM = (CASES / "dam_break.yaml").read_text()
+
+
+def set_key(text: str, path: str, value) -> str:
+    raw = yaml.safe_load(text)
+    config.apply_override(raw, f"{path}={yaml.safe_dump(value, default_flow_style=True).strip()}")
+    return yaml.safe_dump(raw, sort_keys=False)
+
+
+def drop_key(text: str, path: str) -> str:
+    raw = yaml.safe_load(text)
+    *parents, last = path.split(".")
+    node = raw
+    for key in parents:
+        node = node[key]
+    del node[last]
+    return yaml.safe_dump(raw, sort_keys=False)
+
+
+BAD = [  # (case text, fragments the message must contain)
+    (set_key(DAM, "viscosty", {"model": "morris"}), ["viscosty: unknown key (did you mean 'viscosity'?)"]),
+    (set_key(DAM, "time.ennd", 1.0), ["time.ennd: unknown key (did you mean 'end'?)"]),
+    (set_key(DAM, "time.end", "soon"), ["time.end", "'soon' is not a number"]),
+    (set_key(DAM, "time.end", -1.0), ["time.end: expected a positive number, got -1.0"]),
+    (set_key(DAM, "viscosity", {"model": "morris", "nu": -1.0}), ["viscosity.nu: expected a number >= 0, got -1.0"]),
+    (set_key(DAM, "viscosity.alpha", -0.5), ["viscosity.alpha: expected a number >= 0, got -0.5"]),
+    (set_key(DAM, "dx", 1.0), ["dx: 1 is larger than geometry.fluid.0", "expected dx <="]),
+    (drop_key(DAM, "fluid.c0"), ["fluid.c0: missing required key (a number)"]),
+    (drop_key(DAM, "geometry"), ["geometry: missing required key"]),
+    (set_key(DAM, "geometry.fluid", []), ["geometry.fluid: the case has no fluid block"]),
+    (set_key(DAM, "geometry.fluid.0.hi", [1.0, 0.2]), ["geometry.fluid.0: block", "lies outside geometry.tank"]),
+    (set_key(DAM, "viscosity.model", "moris"), ["unknown viscous model 'moris' (did you mean 'morris'?)",
+                                                "known models: none, artificial, morris, monaghan_gingold"]),
+    (set_key(DAM, "viscosity", {"model": "none", "bulk": {"kappa": 1.0}}), ["viscosity.bulk", "monaghan_gingold"]),
+    (set_key(DAM, "viscosity", {"model": "morris", "nu": 1e-6, "mu": 1e-3}), ["exactly one of nu (m^2/s) or mu"]),
+    (set_key(DAM, "kernel.type", "wendland"), ["kernel.type: expected one of 'wendland_c2'", "got 'wendland'"]),
+    (set_key(DAM, "dim", 4), ["dim: expected 2 or 3, got 4"]),
+    (set_key(DAM, "gravity", [0.0, -9.81, 0.0]), ["gravity: expected 2 components (dim = 2), got 3"]),
+    (set_key(DAM, "domain", {"periodic": [True, False]}), ["domain.periodic: a periodic axis needs domain.lo"]),
+    (set_key(DAM, "geometry.tank.hi", [0.0, 0.4]), ["geometry.tank: hi[0] = 0.0 must exceed lo[0] = 0.0"]),
+    ("name: x\ndim: 2\n  dx: 0.1\n", [":3: malformed YAML"]),
+    ("- just\n- a list\n", ["a case file must be a mapping of sections"]),
+    (set_key(DAM, "precision", "f16"), ["precision: expected one of 'f32', 'f64', got 'f16'"]),
+    (set_key(DAM, "output.color_range", [0, 1, 2]), ["output.color_range: expected [low, high]"]),
+    (set_key(DAM, "gravity", None).replace("type: hydrostatic", "type: hydrostatic"),
+     ["initial.type: 'hydrostatic' needs gravity"]),
+    (set_key(DAM, "output.diagnostics_every", 0), ["output.diagnostics_every: expected an integer >= 1, got 0"]),
+    (set_key(DAM, "output.diagnostics_every", 2.5), ["output.diagnostics_every: expected an integer, got 2.5"]),
+    (set_key(DAM, "dx", "a / b"), ["dx: 'a / b' is not a number, and 'b' is not a name in params"]),
+    (set_key(DAM, "walls.slip", "sticky"), ["walls.slip: expected one of 'no_slip', 'free_slip', got 'sticky'"]),
+]
+
+
+@pytest.mark.parametrize("text, fragments", BAD, ids=[f"bad{k:02d}" for k in range(len(BAD))])
+def test_bad_case_gives_one_clear_line(tmp_path, text, fragments):
+    path = tmp_path / "case.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError) as info:
+        config.load(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}") and "\n" not in message
+    for fragment in fragments:
+        assert fragment in message
+
+
+def test_error_names_the_line_of_the_key(tmp_path):
+    path = tmp_path / "case.yaml"
+    path.write_text(DAM.replace("time: {end: 0.5}", "time: {end: -0.5}"))
+    line = 1 + DAM.splitlines().index("time: {end: 0.5}")
+    with pytest.raises(ConfigError, match=rf"case.yaml:{line}: time.end: expected a positive number, got -0.5"):
+        config.load(path)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--set", "geometry.fluid.3.lo=[0, 0]"], "--set geometry.fluid.3.lo: 'geometry.fluid.3' needs an index below 1"),
+    (["--set", "time.end"], "--set time.end: expected KEY=VALUE"),
+    (["--set", "viscosity.alpha=-1"], "viscosity.alpha: expected a number >= 0, got -1.0"),
+])
+def test_cli_reports_bad_overrides_without_traceback(args, fragment):
+    res = subprocess.run([sys.executable, "-m", "taichi_sph", "check", str(CASES / "dam_break.yaml"), *args],
+                         capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert res.returncode == 1
+    assert fragment in res.stderr and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_unwritable_run_folder_is_an_error_before_the_run(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")  # a folder cannot be made below a file (even by root)
+    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out",
+                          str(blocker / "run")], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert res.returncode == 1 and "cannot write the run folder" in res.stderr and "Traceback" not in res.stderr
