@@ -26,6 +26,14 @@ def parser() -> argparse.ArgumentParser:
     _case_args(check)
     ls = sub.add_parser("list", help="list the cases in a folder")
     ls.add_argument("folder", nargs="?", default="cases")
+    view = sub.add_parser("view", help="run a case live in a window (keys: space n r c m s q)")
+    _case_args(view)
+    view.add_argument("--shots", default=".", help="folder for screenshots (key s)")
+    fr = sub.add_parser("frames", help="re-render a run's snapshots with another colouring (and an MP4)")
+    fr.add_argument("run_dir")
+    fr.add_argument("--color-by", default="vorticity", choices=["speed", "pressure", "density", "vorticity"])
+    fr.add_argument("--range", type=float, nargs=2, metavar=("LOW", "HIGH"))
+    fr.add_argument("--mp4", action="store_true", help="assemble frames_<field>/<field>.mp4 where ffmpeg exists")
     ver = sub.add_parser("verify", help="apply each viscous term to an analytic field: error table with orders")
     ver.add_argument("--dim", type=int, nargs="+", default=[2], choices=[2, 3])
     ver.add_argument("--models", nargs="+", help="default: all (morris, monaghan_gingold, artificial, mg+bulk)")
@@ -47,6 +55,14 @@ def main(argv=None) -> int:
             return _list(Path(args.folder))
         if args.command == "verify":
             return _verify(args)
+        if args.command == "view":
+            from .viewer import Viewer
+            Viewer(_load(args), Path(args.shots), echo=lambda text: print(text, flush=True)).run()
+            return 0
+        if args.command == "frames":
+            from .runner import rerender
+            rerender(Path(args.run_dir), args.color_by, args.range, args.mp4)
+            return 0
         if args.command == "run":
             return _run(args)
         return _check(_load(args))

@@ -104,9 +104,10 @@ class TimeConfig:
 class OutputConfig:
     frame_interval: Optional[float] = None
     snapshot_interval: Optional[float] = None
+    vtk: bool = True  # a ParaView .vtu beside every snapshot
     diagnostics_every: int = 10
     progress_interval: float = 2.0  # wall seconds between progress lines
-    color_by: Literal["speed", "pressure", "density"] = "speed"
+    color_by: Literal["speed", "pressure", "density", "vorticity"] = "speed"
     color_range: Optional[list[float]] = None
     image_size: list[int] = field(default_factory=lambda: [800, 600])
     renderer: Literal["auto", "ggui", "gui"] = "auto"

@@ -74,6 +74,24 @@ def write_snapshot(path: Path, data: dict) -> None:
     np.savez_compressed(path, **data)
 
 
+def write_vtu(path: Path, data: dict) -> None:
+    """A ParaView-readable point cloud (VTK unstructured grid of vertices) with every particle field."""
+    import meshio
+
+    pos = np.asarray(data["pos"], float)
+    points = np.zeros((len(pos), 3))
+    points[:, : pos.shape[1]] = pos
+    fields = {}
+    for name, value in data.items():
+        value = np.asarray(value)
+        if name != "pos" and value.ndim >= 1 and len(value) == len(pos):
+            if value.ndim == 2 and value.shape[1] in (2, 3):  # vectors as 3-component arrays
+                value = np.pad(value.astype(float), ((0, 0), (0, 3 - value.shape[1])))
+            fields[name] = value.astype(float) if value.dtype.kind != "f" else value
+    cells = [("vertex", np.arange(len(pos)).reshape(-1, 1))]
+    meshio.write(path, meshio.Mesh(points, cells, point_data=fields), binary=True)
+
+
 def write_metrics(path: Path, metrics: dict) -> None:
     path.write_text(json.dumps(metrics, indent=2, sort_keys=False))
 

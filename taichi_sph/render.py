@@ -32,7 +32,8 @@ def viridis(s):
 
 @ti.data_oriented
 class FrameRenderer:
-    def __init__(self, n_particles: int, dim: int, lo, hi, dx: float, size, renderer: str = "auto"):
+    def __init__(self, n_particles: int, dim: int, lo, hi, dx: float, size, renderer: str = "auto", window=None):
+        """Offscreen frames, or drawing into ``window`` (a shown ti.ui.Window) for the interactive viewer."""
         self.size = tuple(int(s) for s in size)
         self.dim = dim
         lo, hi = np.asarray(lo, float), np.asarray(hi, float)
@@ -45,9 +46,10 @@ class FrameRenderer:
         total = n_particles + _BAR
         self.xy = ti.Vector.field(2, ti.f32, total)
         self.rgb = ti.Vector.field(3, ti.f32, total)
-        self.window = None
-        self.backend = "gui"
-        if renderer in ("auto", "ggui"):
+        self.window, self.backend = window, "gui"
+        if window is not None:
+            self.canvas, self.backend = window.get_canvas(), "ggui"
+        elif renderer in ("auto", "ggui"):
             try:
                 self.window = ti.ui.Window("taichi-sph", self.size, show_window=False)
                 self.canvas = self.window.get_canvas()
@@ -83,14 +85,19 @@ class FrameRenderer:
                 self.xy[i] = ti.Vector([0.1 + 0.8 * s, 0.012])
                 self.rgb[i] = viridis(s)
 
-    def render(self, pos, kind, value: np.ndarray, value_range, path: Path) -> None:
+    def draw(self, pos, kind, value: np.ndarray, value_range) -> None:
+        """Colour the particles; on GGUI, draw them on the canvas."""
         lo, hi = map(float, value_range)
         self._fill(pos, kind, value.astype(np.float32), lo, hi if hi > lo else lo + 1.0, self.scale,
                    *self.offset, *self.view_lo, *self.size)
-        path.parent.mkdir(parents=True, exist_ok=True)
         if self.backend == "ggui":
             self.canvas.set_background_color((1.0, 1.0, 1.0))
             self.canvas.circles(self.xy, radius=self.radius_px / self.size[1], per_vertex_color=self.rgb)
+
+    def render(self, pos, kind, value: np.ndarray, value_range, path: Path) -> None:
+        self.draw(pos, kind, value, value_range)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if self.backend == "ggui":
             self.window.save_image(str(path))
         else:
             gui = ti.GUI("taichi-sph", res=self.size, show_gui=False, background_color=0xFFFFFF)

@@ -1,6 +1,8 @@
 """A headless run: config -> scene -> solver -> run folder (frames, diagnostics, snapshots, metrics)."""
 import math
+import shutil
 import signal
+import subprocess
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -102,15 +104,23 @@ def _view_box(cfg, scene):
     return lo - margin, hi + margin
 
 
-def _color_values(cfg, solver, state):
-    field = cfg.output.color_by
+COLOR_FIELDS = ("speed", "pressure", "density", "vorticity")
+
+
+def color_values(cfg, solver, state, field: str, value_range=None):
+    """Values, unit and colour range of a field; the default ranges follow from c0 (design Mach 0.1)."""
+    u = 0.1 * cfg.fluid.c0
     if field == "speed":
-        values, unit, default = np.linalg.norm(state["vel"], axis=1), "m/s", (0.0, 0.1 * cfg.fluid.c0)
+        values, unit, default = np.linalg.norm(state["vel"], axis=1), "m/s", (0.0, u)
     elif field == "pressure":
-        values, unit, default = solver.pressure(state["rho"]), "Pa", (0.0, 0.01 * cfg.fluid.rho0 * cfg.fluid.c0**2)
-    else:
+        values, unit, default = solver.pressure(state["rho"]), "Pa", (0.0, cfg.fluid.rho0 * u**2)
+    elif field == "density":
         values, unit, default = state["rho"], "kg/m^3", (0.99 * cfg.fluid.rho0, 1.01 * cfg.fluid.rho0)
-    return values, unit, cfg.output.color_range or default
+    else:
+        values, unit = solver.vorticity(), "1/s"
+        scale = float(np.percentile(np.abs(values), 99)) or 1.0
+        default = (-scale, scale) if cfg.dim == 2 else (0.0, scale)
+    return values, unit, value_range or default
 
 
 class Run:
@@ -146,9 +156,11 @@ class Run:
     def _checkpoint(self, name: str) -> Path:
         path = self.folder / "snapshots" / name
         state = self.solver.checkpoint()
-        output.write_snapshot(path, {**state, "p": self.solver.pressure(state["rho"]),
-                                     "frame_count": self.frame_count, "snap_count": self.snap_count,
+        state["p"] = self.solver.pressure(state["rho"])
+        output.write_snapshot(path, {**state, "frame_count": self.frame_count, "snap_count": self.snap_count,
                                      "next_frame": self.frames.next, "next_snapshot": self.snaps.next})
+        if self.cfg.output.vtk:
+            output.write_vtu(path.with_suffix(".vtu"), state)
         return path
 
     def _restore(self, path: Path) -> None:
@@ -214,7 +226,7 @@ class Run:
         solver, cfg = self.solver, self.cfg
         if self.renderer is not None and self.frames.due(solver.t):
             state = state or solver.p.state()
-            values, unit, vrange = _color_values(cfg, solver, state)
+            values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
             if self.frame_count == 0:
                 write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend)
             self.renderer.render(solver.p.pos, solver.p.kind, values, vrange,
@@ -277,6 +289,37 @@ def _output_bytes(cfg) -> float:
     snaps = 2 + (end / cfg.output.snapshot_interval if cfg.output.snapshot_interval else 0)
     frames = 1 + end / cfg.output.frame_interval if cfg.output.frame_interval else 0
     return snaps * 2 * n * 50 * cfg.dim + frames * 2e5
+
+
+def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo=print) -> Path:
+    """Frames of a run folder's snapshots, coloured by ``field``, into frames_<field>/ (and an MP4 with ffmpeg)."""
+    folder = Path(folder)
+    cfg = config_mod.load(folder / "config.yaml")
+    snaps = sorted(folder.glob("snapshots/snap_*.npz")) + sorted(folder.glob("snapshots/final.npz"))
+    if not snaps:
+        raise config_mod.ConfigError(f"{folder}: no snapshots to draw (set output.snapshot_interval)")
+    scene, solver = make_solver(cfg)
+    renderer = FrameRenderer(len(scene.pos), cfg.dim, *_view_box(cfg, scene), cfg.dx, cfg.output.image_size,
+                             cfg.output.renderer)
+    out = folder / f"frames_{field}"
+    for k, path in enumerate(snaps):
+        solver.restore(dict(np.load(path)))
+        values, unit, vrange = color_values(cfg, solver, solver.p.state(), field, value_range)
+        if k == 0:
+            write_legend(out, field, unit, vrange, renderer.backend)
+            value_range = vrange  # one range for the whole sequence
+        renderer.render(solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png")
+    echo(f"{len(snaps)} frames in {out}")
+    if mp4:
+        ffmpeg = shutil.which("ffmpeg")
+        if ffmpeg is None:
+            echo("no ffmpeg on this machine: no MP4 (the PNG frames are there)")
+        else:
+            subprocess.run([ffmpeg, "-y", "-loglevel", "error", "-framerate", "10", "-i", str(out / "frame_%05d.png"),
+                            "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(out / f"{field}.mp4")],
+                           check=True)
+            echo(f"movie: {out / f'{field}.mp4'}")
+    return out
 
 
 def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None) -> RunResult:

@@ -229,6 +229,33 @@ class Solver:
             self.dt0 = self.dt
         return self.dt
 
+    # ------------------------------------------------------------ derived fields
+    @ti.func
+    def _curl(self, i, j, dr, r, acc: ti.template()):
+        # curl v_i = sum_j V_j (v_j - v_i) x grad_i W_ij (fluid neighbours)
+        if self.p.kind[j] == FLUID:
+            dv = (self.p.vel[j] - self.p.vel[i]) * self.p.mass[j] / self.p.rho[j]
+            g = self.kernel.grad(dr, r)
+            if ti.static(self.dim == 2):
+                acc[2] += dv[1] * g[0] - dv[0] * g[1]
+            else:
+                acc += ti.Vector([g[1] * dv[2] - g[2] * dv[1], g[2] * dv[0] - g[0] * dv[2],
+                                  g[0] * dv[1] - g[1] * dv[0]])
+
+    @ti.kernel
+    def _vorticity(self, out: ti.types.ndarray()):
+        for i in self.p.pos:
+            acc = ti.Vector([0.0, 0.0, 0.0], self.p.dtype)
+            if self.p.kind[i] == FLUID:
+                self.grid.for_each_neighbor(i, self.p.pos, self._curl, acc)
+            out[i] = acc[2] if ti.static(self.dim == 2) else acc.norm()
+
+    def vorticity(self) -> np.ndarray:
+        """Vorticity of every particle (2-D: the z component; 3-D: its magnitude), 0 on walls."""
+        out = np.zeros(self.p.n, dtype=self.p.real)
+        self._vorticity(out)
+        return out
+
     # ------------------------------------------------------------ diagnostics
     @ti.kernel
     def _reduce(self):
@@ -257,7 +284,7 @@ class Solver:
     def checkpoint(self) -> dict:
         """Everything the next step reads: the state, its rates and the clocks (a resume is bit for bit)."""
         data = {**self.p.state(), "acc": self.p.acc.to_numpy(), "drho": self.p.drho.to_numpy(),
-                "t": self.t, "steps": self.steps, "dt0": self.dt0, "dissipated": float(self.dissipated[None])}
+                "t": self.t, "steps": self.steps, "dt0": math.nan if self.dt0 is None else self.dt0, "dissipated": float(self.dissipated[None])}
         if self.diffusion is not None and self.diffusion.renormalised:
             data["grad_rho"] = self.diffusion.grad_rho.to_numpy()
         return data
@@ -269,6 +296,7 @@ class Solver:
         if "grad_rho" in data:
             self.diffusion.grad_rho.from_numpy(np.asarray(data["grad_rho"], dtype=self.p.real))
         self.t, self.steps, self.dt0 = float(data["t"]), int(data["steps"]), float(data["dt0"])
+        self.dt0 = None if math.isnan(self.dt0) else self.dt0
         self.dissipated[None] = float(data["dissipated"])
         self._sort()  # the cell lists of the saved positions (already in cell order: the permutation is the identity)
 

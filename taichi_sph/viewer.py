@@ -1,0 +1,120 @@
+"""``taichi-sph view CASE``: the case running live in a GGUI window.
+
+Keys: space pause/resume, n (or right arrow) one step while paused, r reset, c next colouring
+(speed, pressure, density, vorticity), m next viscous model (restart at the same shear viscosity), s screenshot,
+q or Escape quit. The panel shows t, dt and its limit, particle-steps/s and the energy.
+"""
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import taichi as ti
+
+from .runner import COLOR_FIELDS, _view_box, color_values, init_taichi
+from .render import FrameRenderer
+from .scene import build
+from .solver import Solver
+from .viscosity import Context, REGISTRY
+
+MODELS = ("artificial", "morris", "monaghan_gingold", "none")
+
+
+def viscosity_at(cfg, model: str, nu: float):
+    """The case's viscosity section for ``model`` at shear viscosity nu (artificial: alpha from nu)."""
+    params = REGISTRY[model].Params()
+    if model == "artificial":
+        params.alpha = 2.0 * (cfg.dim + 2) * nu / (cfg.h * cfg.fluid.c0)
+    elif model != "none":
+        params.nu = nu
+    return replace(cfg.viscosity, model=model, params=params, bulk=None)
+
+
+class Viewer:
+    def __init__(self, cfg, shots: Path, echo=print, budget_s: float = 0.03):
+        self.cfg, self.shots, self.echo, self.budget_s = cfg, Path(shots), echo, budget_s
+        init_taichi(cfg)
+        self.window = ti.ui.Window(f"taichi-sph: {cfg.name}", tuple(cfg.output.image_size), vsync=False)
+        self.gui = self.window.get_gui()
+        self.field = cfg.output.color_by
+        self.paused, self.shot_count, self.rate = False, 0, 0.0
+        self._start(cfg)
+
+    def _start(self, cfg) -> None:
+        self.cfg = cfg
+        self.scene = build(cfg)
+        self.solver = Solver(cfg, self.scene)
+        self.initial = self.solver.checkpoint()
+        self.renderer = FrameRenderer(len(self.scene.pos), cfg.dim, *_view_box(cfg, self.scene), cfg.dx,
+                                      cfg.output.image_size, window=self.window)
+        self.diag = self.solver.diagnostics()
+
+    # ------------------------------------------------------------ keys
+    def _key(self, key) -> bool:
+        """Act on one key; False to quit."""
+        if key in (ti.ui.ESCAPE, "q"):
+            return False
+        if key == ti.ui.SPACE:
+            self.paused = not self.paused
+            self.echo("paused" if self.paused else "running")
+        elif key in ("n", ti.ui.RIGHT) and self.paused:
+            self._advance(single=True)
+        elif key == "r":
+            self.solver.restore(self.initial)
+            self.echo("reset to t = 0")
+        elif key == "c":
+            self.field = COLOR_FIELDS[(COLOR_FIELDS.index(self.field) + 1) % len(COLOR_FIELDS)]
+            self.echo(f"colour by {self.field}")
+        elif key == "m":
+            model = MODELS[(MODELS.index(self.cfg.viscosity.model) + 1) % len(MODELS)] \
+                if self.cfg.viscosity.model in MODELS else MODELS[0]
+            nu = self.solver.effective.nu if self.solver.effective is not None else 1e-6
+            self._start(replace(self.cfg, viscosity=viscosity_at(self.cfg, model, nu)))
+            self.echo(f"viscous model {model} (nu = {nu:.3g} m^2/s), restarted")
+        elif key == "s":
+            self._screenshot = True
+        return True
+
+    def _advance(self, single: bool = False) -> None:
+        solver, end = self.solver, self.cfg.time.end
+        start, steps = time.perf_counter(), 0
+        while solver.t < end - 1e-12 and (steps == 0 or (not single and time.perf_counter() - start < self.budget_s)):
+            solver.step(max_dt=end - solver.t)
+            steps += 1
+        if steps:
+            self.rate = len(self.scene.pos) * steps / max(time.perf_counter() - start, 1e-9)
+            self.diag = solver.diagnostics()
+
+    # ------------------------------------------------------------ loop
+    def _panel(self) -> None:
+        d, s = self.diag, self.solver
+        energy = d["kinetic"] + d["potential"] + d["internal"]
+        with self.gui.sub_window("taichi-sph", 0.0, 0.0, 0.6, 0.3) as w:
+            w.text(f"{self.cfg.name}: {self.cfg.viscosity.model}, colour: {self.field}")
+            w.text(f"t = {s.t:.4f} s   step {s.steps}" + ("   PAUSED" if self.paused else ""))
+            w.text(f"dt = {s.dt:.3g} s ({s.dt_limit})   {self.rate:.3g} particle-steps/s")
+            w.text(f"E_kin + E_pot + E_int = {energy:.5g} J, dissipated {d['dissipated']:.3g} J")
+            w.text("space n r c m s q")
+
+    def run(self, max_frames: int | None = None) -> None:
+        frames = 0
+        while self.window.running and (max_frames is None or frames < max_frames):
+            self._screenshot = False
+            for event in self.window.get_events(ti.ui.PRESS):
+                if not self._key(event.key):
+                    return
+            if not self.paused:
+                self._advance()
+            state = self.solver.p.state()
+            values, _, vrange = color_values(self.cfg, self.solver, state, self.field,
+                                             self.cfg.output.color_range if self.field == self.cfg.output.color_by
+                                             else None)
+            self.renderer.draw(self.solver.p.pos, self.solver.p.kind, values, vrange)
+            self._panel()
+            if self._screenshot:
+                self.shots.mkdir(parents=True, exist_ok=True)
+                path = self.shots / f"screenshot_{self.shot_count:03d}.png"
+                self.window.save_image(str(path))
+                self.shot_count += 1
+                self.echo(f"screenshot {path}")
+            self.window.show()
+            frames += 1

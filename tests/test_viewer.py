@@ -1,0 +1,67 @@
+"""The interactive viewer for real: under a virtual display (Xvfb), keys sent with xdotool, a screenshot checked."""
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT
+from png import read_png
+
+NEEDED = ("Xvfb", "xdotool")
+
+
+@pytest.fixture
+def display():
+    missing = [tool for tool in NEEDED if shutil.which(tool) is None]
+    if missing:
+        if os.environ.get("CI"):
+            pytest.fail(f"CI must install {missing} (see .ci/run)")
+        pytest.skip(f"needs {missing}")
+    number = 90 + os.getpid() % 9
+    server = subprocess.Popen(["Xvfb", f":{number}", "-screen", "0", "1024x768x24"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    yield f":{number}"
+    server.terminate()
+    server.wait(timeout=10)
+
+
+def xdotool(disp, *args):
+    return subprocess.run(["xdotool", *args], env={**os.environ, "DISPLAY": disp}, capture_output=True, text=True)
+
+
+def test_viewer_keys_and_screenshot(tmp_path, display):
+    env = {**os.environ, "DISPLAY": display}
+    viewer = subprocess.Popen([sys.executable, "-m", "taichi_sph", "view", str(CASES / "dam_break.yaml"),
+                               "--set", "params.a_over_dx=15", "--shots", str(tmp_path)],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env)
+    try:
+        window = ""
+        for _ in range(120):  # compile and open: wait for the window
+            window = xdotool(display, "search", "--name", "taichi-sph").stdout.split()
+            if window or viewer.poll() is not None:
+                break
+            time.sleep(0.5)
+        assert window, viewer.stderr.read() if viewer.poll() is not None else "no window"
+        xdotool(display, "windowfocus", window[0])
+        time.sleep(1.5)  # let it run a little
+        for key in ("c", "m", "space", "n", "s", "r"):
+            xdotool(display, "key", key)
+            time.sleep(1.0)
+        xdotool(display, "key", "Escape")
+        out, err = viewer.communicate(timeout=60)
+    finally:
+        if viewer.poll() is None:
+            viewer.kill()
+    assert viewer.returncode == 0, err
+    for line in ("colour by pressure", "viscous model morris", "paused", "screenshot", "reset to t = 0"):
+        assert line in out, out
+    img = read_png(tmp_path / "screenshot_000.png")
+    dark = np.all(img < 80, axis=-1).mean()  # the panel
+    coloured = (np.ptp(img.astype(int), axis=-1) > 60).mean()  # viridis particles
+    grey = (np.all(np.abs(img.astype(int) - 153) < 12, axis=-1)).mean()  # the walls
+    assert dark > 0.02 and coloured > 0.01 and grey > 0.01
