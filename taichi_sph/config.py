@@ -14,6 +14,7 @@ import types
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Annotated as A
 from typing import Any, Literal, Optional
 
 import yaml
@@ -27,131 +28,134 @@ class ConfigError(ValueError):
 
 
 # ---------------------------------------------------------------- sections
+# Each key's meaning and unit is its Annotated text: README's key reference is generated from it.
 @dataclass
 class KernelConfig:
-    type: Literal["wendland_c2", "cubic_spline", "quintic_spline"] = "wendland_c2"
-    h_over_dx: float = 2.0
+    type: A[Literal["wendland_c2", "cubic_spline", "quintic_spline"], "smoothing kernel"] = "wendland_c2"
+    h_over_dx: A[float, "smoothing length h over the particle spacing"] = 2.0
 
 
 @dataclass
 class FluidConfig:
-    c0: float
-    rho0: float = 1000.0
-    p_b: float = 0.0
+    c0: A[float, "numerical sound speed (m/s) of p = c0^2 (rho - rho0) + p_b"]
+    rho0: A[float, "reference density (kg/m^3)"] = 1000.0
+    p_b: A[float, "background pressure (Pa)"] = 0.0
 
 
 @dataclass
 class Block:
-    lo: list[float]
-    hi: list[float]
+    lo: A[list[float], "lower corner (m)"]
+    hi: A[list[float], "upper corner (m)"]
 
 
 @dataclass
 class Tank:
-    lo: list[float]
-    hi: list[float]
-    layers: Optional[int] = None  # default: enough to fill the kernel support
-    open_top: bool = True
+    lo: A[list[float], "lower corner of the inner wall surface (m)"]
+    hi: A[list[float], "upper corner (m)"]
+    layers: A[Optional[int], "rows of wall particles (default: enough to fill the kernel support)"] = None
+    open_top: A[bool, "no wall at the top (y = hi)"] = True
 
 
 @dataclass
 class GeometryConfig:
-    fluid: list[Block]
-    tank: Optional[Tank] = None
+    fluid: A[list[Block], "fluid blocks, filled on the dx lattice"]
+    tank: A[Optional[Tank], "dummy-particle walls around a box"] = None
 
 
 @dataclass
 class DomainConfig:
-    lo: Optional[list[float]] = None  # default: bounding box of the geometry, padded
-    hi: Optional[list[float]] = None
-    periodic: Optional[list[bool]] = None
+    lo: A[Optional[list[float]], "lower corner of the neighbour grid (m; default: the particles' box, padded)"] = None
+    hi: A[Optional[list[float]], "upper corner (m)"] = None
+    periodic: A[Optional[list[bool]], "periodic axes (each a whole number of dx long)"] = None
 
 
 @dataclass
 class InitialConfig:
-    type: Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave"] = "rest"
-    U: float = 1.0  # velocity amplitude of analytic fields
+    type: A[Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave"],
+            "named initial field"] = "rest"
+    U: A[float, "amplitude of the analytic field (m/s; 1/s for extensional)"] = 1.0
 
 
 @dataclass
 class WallsConfig:
-    slip: Literal["no_slip", "free_slip"] = "no_slip"
+    slip: A[Literal["no_slip", "free_slip"], "wall condition of the viscous term (Adami et al. 2012)"] = "no_slip"
 
 
 @dataclass
 class DiffusionConfig:
-    type: Literal["none", "molteni", "antuono"] = "none"
-    delta: float = 0.1
+    type: A[Literal["none", "molteni", "antuono"], "delta-SPH density diffusion"] = "none"
+    delta: A[float, "delta-SPH coefficient"] = 0.1
 
 
 @dataclass
 class ViscosityConfig:
-    model: str = "none"
-    params: Any = None  # the model's own Params dataclass
-    bulk: Optional[bulk_term.Params] = None  # Avalos et al. 2020, with monaghan_gingold only
+    model: A[str, "viscous term: " + ", ".join(VISCOSITY_MODELS)] = "none"
+    params: A[Any, "the model's own keys"] = None
+    bulk: A[Optional[bulk_term.Params], "Avalos et al. 2020 bulk term (monaghan_gingold only)"] = None
 
 
 @dataclass
 class TimeConfig:
-    end: float
-    cfl: float = 0.25
-    viscous_factor: float = 0.125
-    force_factor: float = 0.25
-    dt: Optional[float] = None  # fixed step; default adaptive
+    end: A[float, "end time (s)"]
+    cfl: A[float, "C in dt <= C h / (c0 + max abs(v))"] = 0.25
+    viscous_factor: A[float, "C in dt <= C h^2 / max(nu, (lambda + 2 mu) / rho0)"] = 0.125
+    force_factor: A[float, "C in dt <= C sqrt(h / max abs(a))"] = 0.25
+    dt: A[Optional[float], "fixed time step (s); default adaptive"] = None
 
 
 @dataclass
 class OutputConfig:
-    frame_interval: Optional[float] = None
-    snapshot_interval: Optional[float] = None
-    vtk: bool = True  # a ParaView .vtu beside every snapshot
-    diagnostics_every: int = 10
-    progress_interval: float = 2.0  # wall seconds between progress lines
-    color_by: Literal["speed", "pressure", "density", "vorticity"] = "speed"
-    color_range: Optional[list[float]] = None
-    image_size: list[int] = field(default_factory=lambda: [800, 600])
-    renderer: Literal["auto", "ggui", "gui"] = "auto"
+    frame_interval: A[Optional[float], "simulated seconds between PNG frames (null: none)"] = None
+    snapshot_interval: A[Optional[float], "simulated seconds between snapshots (null: the final one only)"] = None
+    vtk: A[bool, "a ParaView .vtu beside every snapshot"] = True
+    diagnostics_every: A[int, "steps between diagnostics rows (and blow-up checks)"] = 10
+    progress_interval: A[float, "wall seconds between progress lines"] = 2.0
+    color_by: A[Literal["speed", "pressure", "density", "vorticity"], "field that colours the frames"] = "speed"
+    color_range: A[Optional[list[float]], "[low, high] of the colour map (default from c0)"] = None
+    image_size: A[list[int], "frame size (pixels)"] = field(default_factory=lambda: [800, 600])
+    renderer: A[Literal["auto", "ggui", "gui"], "GGUI offscreen, Taichi's CPU ti.GUI, or GGUI where Vulkan exists"] \
+        = "auto"
 
 
 @dataclass
 class StopConfig:
     """Blow-up detection: the run stops when one of these is crossed."""
-    density_deviation: float = 0.2  # max |rho - rho0| / rho0
-    dt_fraction: float = 1e-3  # dt below this fraction of the initial dt
+    density_deviation: A[float, "largest allowed max abs(rho - rho0) / rho0"] = 0.2
+    dt_fraction: A[float, "smallest allowed dt over the first dt"] = 1e-3
 
 
 @dataclass
 class ReferenceConfig:
-    U: Optional[float] = None
-    L: Optional[float] = None
+    U: A[Optional[float], "reference speed (m/s) for Re = U L / nu"] = None
+    L: A[Optional[float], "reference length (m)"] = None
 
 
 @dataclass
 class FrontProbe:
-    a: float  # column width: Z = x_front / a, T = t sqrt(2 g / a)
+    a: A[float, "column width (m): Z = x_front / a, T = t sqrt(2 g / a)"]
 
 
 @dataclass
 class ProbesConfig:
-    front: Optional[FrontProbe] = None
-    extensional: bool = False  # free-patch dissipation against 4 mu A0^2 |Omega| (initial.type: extensional)
-    acoustic_decay: bool = False  # fitted decay rate against (lambda + 2 mu) k^2 / (2 rho0)
+    front: A[Optional[FrontProbe], "dam-break surge front in front.csv, errors against Martin & Moyce"] = None
+    extensional: A[bool, "free-patch dissipation against 4 mu A0^2 area (initial.type: extensional)"] = False
+    acoustic_decay: A[bool, "fitted decay rate against (lambda + 2 mu) k^2 / (2 rho0)"] = False
 
 
 @dataclass
 class CaseConfig:
-    name: str
-    dim: int
-    dx: float
+    name: A[str, "case name (default run folder runs/NAME)"]
+    dim: A[int, "2 or 3"]
+    dx: A[float, "particle spacing (m)"]
     fluid: FluidConfig
     geometry: GeometryConfig
     time: TimeConfig
-    description: str = ""
-    params: dict[str, float] = field(default_factory=dict)
-    precision: Literal["f32", "f64"] = "f32"
-    arch: Literal["cpu", "gpu"] = "cpu"
+    description: A[str, "what the case shows"] = ""
+    params: A[dict[str, float], "named numbers that other values may use in arithmetic"] = field(default_factory=dict)
+    precision: A[Literal["f32", "f64"], "floating-point precision"] = "f32"
+    arch: A[Literal["cpu", "gpu"], "Taichi backend"] = "cpu"
     kernel: KernelConfig = field(default_factory=KernelConfig)
-    gravity: Optional[list[float]] = None
+    gravity: A[Optional[list[float]], "body force per unit mass (m/s^2); null for none"] = None
     domain: DomainConfig = field(default_factory=DomainConfig)
     initial: InitialConfig = field(default_factory=InitialConfig)
     walls: WallsConfig = field(default_factory=WallsConfig)
@@ -218,7 +222,9 @@ def _describe(tp) -> str:
     if origin in (typing.Union, types.UnionType):
         return " or ".join("null" if a is type(None) else _describe(a) for a in typing.get_args(tp))
     if origin is list:
-        return f"a list of {_describe(typing.get_args(tp)[0])}"
+        item = typing.get_args(tp)[0]
+        plural = {float: "numbers", int: "integers", bool: "true/false values"}.get(item, "mappings")
+        return f"a list of {plural}"
     if origin is dict:
         return "a mapping of names to numbers"
     if dataclasses.is_dataclass(tp):
@@ -282,7 +288,7 @@ def _dataclass(cls, value, path: str, names: dict[str, float]):
         value = {}
     if not isinstance(value, dict):
         raise ConfigError(f"{_p(path)}: expected a mapping, got {value!r}")
-    hints = typing.get_type_hints(cls)
+    hints = typing.get_type_hints(cls)  # Annotated docs stripped
     known = {_key(f): f for f in dataclasses.fields(cls)}
     for key in value:
         if key not in known:
@@ -444,6 +450,46 @@ def _as_dict(obj):
 
 def dump(cfg: CaseConfig) -> str:
     return yaml.safe_dump(to_dict(cfg), sort_keys=False)
+
+
+# ---------------------------------------------------------------- key reference
+def reference_rows():
+    """(key, type, default, meaning) of every case key, from the config types (README's table)."""
+    rows = []
+    _rows(CaseConfig, "", rows)
+    for name, module in VISCOSITY_MODELS.items():
+        _rows(module.Params, f"viscosity ({name})", rows)
+    return rows
+
+
+def _rows(cls, prefix: str, rows: list) -> None:
+    hints = typing.get_type_hints(cls, include_extras=True)
+    for f in dataclasses.fields(cls):
+        tp, key = hints[f.name], (f"{prefix}.{_key(f)}" if prefix else _key(f))
+        meaning = " ".join(m for m in getattr(tp, "__metadata__", ()) if isinstance(m, str))
+        bare = typing.get_args(tp)[0] if meaning else tp
+        inner = [a for a in typing.get_args(bare) if a is not type(None)] or [bare]
+        if key in ("viscosity.params",):
+            continue
+        if dataclasses.is_dataclass(inner[0]):
+            if meaning:
+                rows.append((key, _describe(bare), "null" if f.default is None else "required", meaning))
+            _rows(inner[0], key + (".N" if typing.get_origin(bare) is list else ""), rows)
+            continue
+        if f.default is not dataclasses.MISSING:
+            default = yaml.safe_dump(f.default, default_flow_style=True).strip().removesuffix("...").strip()
+        elif f.default_factory is not dataclasses.MISSING:
+            default = yaml.safe_dump(f.default_factory(), default_flow_style=True).strip()
+        else:
+            default = "required"
+        rows.append((key, _describe(bare), default, meaning))
+
+
+def reference_markdown() -> str:
+    lines = ["| key | type | default | meaning |", "|---|---|---|---|"]
+    for key, kind, default, meaning in reference_rows():
+        lines.append(f"| `{key}` | {kind} | {default} | {meaning.replace('|', '/')} |")
+    return "\n".join(lines)
 
 
 # ---------------------------------------------------------------- physical sense

@@ -75,3 +75,13 @@ def test_missing_required_key():
 def test_set_needs_key_value():
     with pytest.raises(ConfigError, match="expected KEY=VALUE"):
         config.apply_override({}, "time.end")
+
+
+def test_readme_key_reference_is_generated_from_the_config_types():
+    import sys
+    sys.path.insert(0, str(CASES.parent / "tools"))
+    from config_reference import readme_with_table
+    readme = (CASES.parent / "README.md").read_text()
+    assert readme == readme_with_table(readme), "run: python tools/config_reference.py --write"
+    for key in ("fluid.c0", "viscosity.bulk.kappa", "viscosity (morris).nu", "output.vtk"):
+        assert f"`{key}`" in readme

@@ -8,6 +8,7 @@ nu = alpha h c0 / (2 (n + 2)) and second viscosity lambda = mu. ``approaching_on
 v_ab . r_ab < 0 only (DualSPHysics); the equivalence then holds in compression only.
 """
 from dataclasses import dataclass
+from typing import Annotated as A
 
 import taichi as ti
 
@@ -16,8 +17,8 @@ from .base import Effective
 
 @dataclass
 class Params:
-    alpha: float = 0.02
-    approaching_only: bool = False
+    alpha: A[float, "artificial-viscosity coefficient; nu = alpha h c0 / (2 (n + 2))"] = 0.02
+    approaching_only: A[bool, "only pairs with v_ab . r_ab < 0 (DualSPHysics)"] = False
 
 
 def check(params: Params, path: str) -> None:

@@ -11,6 +11,7 @@ when kappa >= 0 (uniform expansion v = c x gives P = -kappa (div v)^2 |Omega|). 
 the fluid particle it faces.
 """
 from dataclasses import dataclass, field
+from typing import Annotated as A
 from typing import Optional
 
 import taichi as ti
@@ -18,8 +19,9 @@ import taichi as ti
 
 @dataclass
 class Params:
-    kappa: Optional[float] = None  # bulk viscosity (Pa s)
-    lam: Optional[float] = field(default=None, metadata={"key": "lambda"})  # second viscosity (Pa s)
+    kappa: A[Optional[float], "bulk viscosity (Pa s); give kappa or lambda"] = None
+    lam: A[Optional[float], "second viscosity (Pa s), lambda = kappa - 2 mu / n"] = \
+        field(default=None, metadata={"key": "lambda"})
 
     def second_viscosity(self, mu: float, dim: int) -> float:
         return self.lam if self.lam is not None else self.kappa - 2.0 * mu / dim

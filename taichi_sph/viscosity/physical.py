@@ -1,12 +1,13 @@
 """Physical viscosity given as either ``nu`` (m^2/s) or ``mu`` (Pa s), never both: shared by Morris and MG."""
 from dataclasses import dataclass
+from typing import Annotated as A
 from typing import Optional
 
 
 @dataclass
 class ShearViscosity:
-    nu: Optional[float] = None
-    mu: Optional[float] = None
+    nu: A[Optional[float], "kinematic shear viscosity (m^2/s); give nu or mu"] = None
+    mu: A[Optional[float], "dynamic shear viscosity (Pa s), mu = rho0 nu"] = None
 
     def kinematic(self, rho0: float) -> float:
         return self.nu if self.nu is not None else self.mu / rho0
