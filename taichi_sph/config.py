@@ -46,6 +46,15 @@ class FluidConfig:
 class Block:
     lo: A[list[float], "lower corner (m)"]
     hi: A[list[float], "upper corner (m)"]
+    shape: A[Literal["box", "ellipse"], "the box, or the ellipse (ellipsoid) inscribed in it"] = "box"
+
+
+@dataclass
+class WallBlock:
+    lo: A[list[float], "lower corner (m)"]
+    hi: A[list[float], "upper corner (m)"]
+    velocity: A[Optional[list[float]], "velocity of a plate moving in its own plane (m/s); the particles stay put"] \
+        = None
 
 
 @dataclass
@@ -60,6 +69,7 @@ class Tank:
 class GeometryConfig:
     fluid: A[list[Block], "fluid blocks, filled on the dx lattice"]
     tank: A[Optional[Tank], "dummy-particle walls around a box"] = None
+    walls: A[list[WallBlock], "blocks filled with wall particles (plates of a channel)"] = field(default_factory=list)
 
 
 @dataclass
@@ -71,7 +81,7 @@ class DomainConfig:
 
 @dataclass
 class InitialConfig:
-    type: A[Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave"],
+    type: A[Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave", "elliptical_drop"],
             "named initial field"] = "rest"
     U: A[float, "amplitude of the analytic field (m/s; 1/s for extensional)"] = 1.0
 
@@ -85,6 +95,13 @@ class WallsConfig:
 class DiffusionConfig:
     type: A[Literal["none", "molteni", "antuono"], "delta-SPH density diffusion"] = "none"
     delta: A[float, "delta-SPH coefficient"] = 0.1
+
+
+@dataclass
+class ShiftingConfig:
+    type: A[Literal["none", "sun2017"], "particle shifting (Sun et al. 2017 delta+-SPH)"] = "none"
+    R: A[float, "anti-clumping weight R in 1 + R (W / W(dx))^n"] = 0.2
+    n: A[int, "its exponent n"] = 4
 
 
 @dataclass
@@ -136,10 +153,19 @@ class FrontProbe:
 
 
 @dataclass
+class ChannelProbe:
+    flow: A[Literal["poiseuille", "couette"], "which start-up flow: body force gravity[0], or a moving wall"]
+    L: A[float, "plate distance (m): plates at y = 0 and y = L"]
+
+
+@dataclass
 class ProbesConfig:
     front: A[Optional[FrontProbe], "dam-break surge front in front.csv, errors against Martin & Moyce"] = None
     extensional: A[bool, "free-patch dissipation against 4 mu A0^2 area (initial.type: extensional)"] = False
     acoustic_decay: A[bool, "fitted decay rate against (lambda + 2 mu) k^2 / (2 rho0)"] = False
+    channel: A[Optional[ChannelProbe], "profile against the Poiseuille/Couette series (channel.csv)"] = None
+    taylor_green: A[bool, "velocity errors and decay rate against the exact vortex (taylor_green.csv)"] = False
+    elliptical_drop: A[bool, "semi-axes against the Monaghan 1994 ODE (semi_axes.csv)"] = False
 
 
 @dataclass
@@ -160,6 +186,7 @@ class CaseConfig:
     initial: InitialConfig = field(default_factory=InitialConfig)
     walls: WallsConfig = field(default_factory=WallsConfig)
     density_diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
+    shifting: ShiftingConfig = field(default_factory=ShiftingConfig)
     viscosity: ViscosityConfig = field(default_factory=ViscosityConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
     stop_if: StopConfig = field(default_factory=StopConfig)
@@ -293,7 +320,7 @@ def _dataclass(cls, value, path: str, names: dict[str, float]):
     for key in value:
         if key not in known:
             raise ConfigError(f"{_p(path, key)}: unknown key{_suggest(str(key), known)}; "
-                              f"known keys: {', '.join(known)}")
+                              + (f"known keys: {', '.join(known)}" if known else "this section takes no keys"))
     kwargs = {}
     for key, f in known.items():
         if key in value:
@@ -517,6 +544,9 @@ def validate(cfg: CaseConfig) -> None:
         _box(block.lo, block.hi, n, f"geometry.fluid.{k}")
     if cfg.geometry.tank is not None:
         _box(cfg.geometry.tank.lo, cfg.geometry.tank.hi, n, "geometry.tank")
+    for k, wall in enumerate(cfg.geometry.walls):
+        _box(wall.lo, wall.hi, n, f"geometry.walls.{k}")
+        _length(wall.velocity, n, f"geometry.walls.{k}.velocity")
     d = cfg.domain
     for key in ("lo", "hi", "periodic"):
         _length(getattr(d, key), n, f"domain.{key}")
@@ -559,7 +589,7 @@ def _geometry(cfg: CaseConfig) -> None:
     kind = cfg.initial.type
     if kind == "hydrostatic" and cfg.gravity is None:
         raise ConfigError("initial.type: 'hydrostatic' needs gravity")
-    if kind in ("taylor_green", "extensional") and n != 2:
+    if kind in ("taylor_green", "extensional", "elliptical_drop") and n != 2:
         raise ConfigError(f"initial.type: {kind!r} is 2-D, the case has dim = {n}")
 
 

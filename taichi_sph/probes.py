@@ -99,7 +99,133 @@ class AcousticDecayProbe:
                 "gamma_relative_error": float(abs(rate - self.expected) / self.expected)}
 
 
-PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay": AcousticDecayProbe}
+class ChannelProbe:
+    """Poiseuille or Couette start-up between plates at y = 0 and L (periodic in x): the mean u of each particle
+    row against the series solution; error = max |u - u_exact| / u_max. Writes channel.csv (t, error) and the
+    final profile in profile.csv."""
+
+    def __init__(self, cfg, solver, folder, resume):
+        spec = cfg.probes.channel
+        self.flow, self.L, self.dx = spec.flow, spec.L, cfg.dx
+        if solver.effective is None:
+            raise ConfigError("probes.channel: needs a viscous model")
+        self.nu = solver.effective.nu
+        if self.flow == "poiseuille":
+            if not cfg.gravity:
+                raise ConfigError("probes.channel: Poiseuille flow needs the body force (gravity: [F, 0])")
+            self.F = cfg.gravity[0]
+            self.u_max = self.F * self.L**2 / (8.0 * self.nu)
+        else:
+            moving = [w.velocity for w in cfg.geometry.walls if w.velocity]
+            if not moving:
+                raise ConfigError("probes.channel: Couette flow needs a wall block with a velocity")
+            self.U = moving[0][0]
+            self.u_max = abs(self.U)
+        self.folder = folder
+        self.log = output.CsvLog(folder / "channel.csv", append=resume)
+        self.errors = list(output.read_csv(folder / "channel.csv")["error"]) if resume else []
+        self.profile = None
+
+    def exact(self, y, t):
+        if self.flow == "poiseuille":
+            return references.poiseuille(y, t, self.F, self.nu, self.L)
+        return references.couette(y, t, self.U, self.nu, self.L)
+
+    def record(self, t, row, state):
+        fluid = state["kind"] == FLUID
+        y, u = state["pos"][fluid, 1], state["vel"][fluid, 0]
+        rows = np.clip(np.floor(y / self.dx).astype(int), 0, int(round(self.L / self.dx)) - 1)
+        count = np.bincount(rows)
+        keep = count > 0
+        y_mean = (np.bincount(rows, y) / np.maximum(count, 1))[keep]
+        u_mean = (np.bincount(rows, u) / np.maximum(count, 1))[keep]
+        u_exact = self.exact(y_mean, t)
+        error = float(np.max(np.abs(u_mean - u_exact)) / self.u_max)
+        self.errors.append(error)
+        self.log.write({"t": t, "error": error, "u_center": float(np.interp(0.5 * self.L, y_mean, u_mean)),
+                        "u_center_exact": float(self.exact(0.5 * self.L, t))})
+        self.profile = (y_mean, u_mean, u_exact)
+
+    def finish(self):
+        self.log.close()
+        y, u, exact = self.profile
+        with open(self.folder / "profile.csv", "w") as f:
+            f.write("y,u,u_exact\n" + "".join(f"{a:.8g},{b:.8g},{c:.8g}\n" for a, b, c in zip(y, u, exact)))
+        return {"profile_error_final": self.errors[-1], "profile_error_max": float(np.max(self.errors[1:])),
+                "u_max_exact": self.u_max}
+
+
+class TaylorGreenProbe:
+    """Taylor-Green vortex: velocity against v0(x) exp(-2 nu k^2 t) at the particles (nu: the model's shear
+    viscosity). L1 and Linf of | |v| - |v_exact| | over the exact maximum (PySPH's definition), and the decay rate
+    of the kinetic energy (exact 4 nu k^2) fitted over the run."""
+
+    def __init__(self, cfg, solver, folder, resume):
+        if cfg.initial.type != "taylor_green" or solver.effective is None:
+            raise ConfigError("probes.taylor_green: needs initial.type: taylor_green and a viscous model")
+        lo, hi = solver.domain
+        self.k, self.lo, self.U = 2.0 * math.pi / (hi[0] - lo[0]), lo, cfg.initial.U
+        self.rate = 2.0 * solver.effective.nu * self.k**2
+        self.log = output.CsvLog(folder / "taylor_green.csv", append=resume)
+        self.rows = []
+        if resume:
+            old = output.read_csv(folder / "taylor_green.csv")
+            self.rows = [dict(zip(old, values)) for values in zip(*old.values())]
+
+    def record(self, t, row, state):
+        fluid = state["kind"] == FLUID
+        x = state["pos"][fluid] - self.lo
+        decay = math.exp(-self.rate * t)
+        u = -self.U * np.cos(self.k * x[:, 0]) * np.sin(self.k * x[:, 1]) * decay
+        v = self.U * np.sin(self.k * x[:, 0]) * np.cos(self.k * x[:, 1]) * decay
+        err = np.abs(np.linalg.norm(state["vel"][fluid], axis=1) - np.hypot(u, v)) / (self.U * decay)
+        entry = {"t": t, "l1": float(err.mean()), "linf": float(err.max()), "kinetic": row["kinetic"]}
+        self.rows.append(entry)
+        self.log.write(entry)
+
+    def finish(self):
+        self.log.close()
+        t = np.array([r["t"] for r in self.rows])
+        e = np.array([r["kinetic"] for r in self.rows])
+        fitted = -0.5 * np.polyfit(t, np.log(e), 1)[0]
+        return {"l1_velocity_error": self.rows[-1]["l1"], "linf_velocity_error": self.rows[-1]["linf"],
+                "decay_rate_fitted": float(fitted), "decay_rate_exact": self.rate,
+                "decay_rate_relative_error": float(abs(fitted - self.rate) / self.rate)}
+
+
+class EllipticalDropProbe:
+    """Monaghan 1994 rotating-stretching drop: u = -A x, v = A y on a disc of radius R stays an ellipse with
+    da/dt = -A a, dA/dt = A^2 (a^2 - b^2) / (a^2 + b^2), a b = R^2. Semi-axes measured as the extent of the fluid
+    (+ dx/2) against this ODE (integrated with RK4)."""
+
+    def __init__(self, cfg, solver, folder, resume):
+        if cfg.initial.type != "elliptical_drop":
+            raise ConfigError("probes.elliptical_drop: needs initial.type: elliptical_drop")
+        block = cfg.geometry.fluid[0]
+        self.centre = 0.5 * (np.asarray(block.lo) + np.asarray(block.hi))
+        self.R, self.A0 = 0.5 * (block.hi[0] - block.lo[0]), cfg.initial.U
+        self.stretch = self.R / (self.R - 0.5 * cfg.dx)
+        self.log = output.CsvLog(folder / "semi_axes.csv", append=resume)
+        self.last = None
+
+    def record(self, t, row, state):
+        x = state["pos"][state["kind"] == FLUID] - self.centre
+        a_sph, b_sph = np.abs(x[:, 0]).max() * self.stretch, np.abs(x[:, 1]).max() * self.stretch
+        a, b = references.elliptical_drop(t, self.A0, self.R)
+        self.last = {"t": t, "a": float(a_sph), "b": float(b_sph), "a_exact": a, "b_exact": b}
+        self.log.write(self.last)
+
+    def finish(self):
+        self.log.close()
+        m = self.last
+        return {"semi_axis_a_error": abs(m["a"] - m["a_exact"]) / m["a_exact"],
+                "semi_axis_b_error": abs(m["b"] - m["b_exact"]) / m["b_exact"],
+                "semi_axis_error": max(abs(m["a"] - m["a_exact"]) / m["a_exact"],
+                                       abs(m["b"] - m["b_exact"]) / m["b_exact"])}
+
+
+PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay": AcousticDecayProbe,
+          "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe}
 
 
 def make_probes(cfg, solver, folder, resume: bool = False):

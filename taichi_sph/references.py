@@ -23,3 +23,43 @@ def front_errors(T_sim, Z_sim, T_max: float = 2.5, path: Path = MARTIN_MOYCE_FRO
     return {"front_error_mean": float(err.mean()) if err.size else None,
             "front_error_max": float(err.max()) if err.size else None,
             "front_points_compared": int(err.size)}
+
+
+def poiseuille(y, t: float, F: float, nu: float, L: float, terms: int = 200):
+    """Start-up of plane Poiseuille flow between plates y = 0 and L driven by the body force F (Morris et al.
+    1997, eq. 21): u = F y (L - y) / (2 nu) - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin(pi y (2n+1) / L)
+    exp(-(2n+1)^2 pi^2 nu t / L^2)."""
+    y = np.asarray(y, float)
+    u = F / (2.0 * nu) * y * (L - y)
+    for n in range(terms):
+        k = 2 * n + 1
+        u -= 4.0 * F * L**2 / (nu * np.pi**3 * k**3) * np.sin(np.pi * y * k / L) * np.exp(-(k * np.pi / L) ** 2 * nu * t)
+    return u
+
+
+def couette(y, t: float, U: float, nu: float, L: float, terms: int = 200):
+    """Start-up of plane Couette flow, plate y = L moving at U (Morris et al. 1997, eq. 22):
+    u = U y / L + sum_n 2 U (-1)^n / (n pi) sin(n pi y / L) exp(-nu n^2 pi^2 t / L^2)."""
+    y = np.asarray(y, float)
+    u = U * y / L
+    for n in range(1, terms + 1):
+        u += 2.0 * U * (-1) ** n / (n * np.pi) * np.sin(n * np.pi * y / L) * np.exp(-nu * (n * np.pi / L) ** 2 * t)
+    return u
+
+
+def elliptical_drop(t: float, A0: float, R: float, steps: int = 2000):
+    """Semi-axes (a along x, b along y) of the Monaghan 1994 drop at time t (RK4 on da/dt = -A a,
+    dA/dt = A^2 (a^2 - b^2) / (a^2 + b^2), b = R^2 / a)."""
+    def rate(y):
+        a, A = y
+        b = R * R / a
+        return np.array([-A * a, A * A * (a * a - b * b) / (a * a + b * b)])
+
+    y, dt = np.array([R, A0], float), t / steps
+    for _ in range(steps if t > 0 else 0):
+        k1 = rate(y)
+        k2 = rate(y + 0.5 * dt * k1)
+        k3 = rate(y + 0.5 * dt * k2)
+        k4 = rate(y + dt * k3)
+        y = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return float(y[0]), float(R * R / y[0])

@@ -1,9 +1,11 @@
 """Scene: particles and initial fields, as numpy arrays, built from a validated case.
 
-Geometry primitives: fluid blocks filled on a lattice of spacing dx (particle centres at lo + (k + 1/2) dx) and a
+Geometry primitives: fluid blocks (boxes or inscribed ellipses) filled on a lattice of spacing dx (particle centres
+at lo + (k + 1/2) dx), wall blocks (plates, optionally sliding in their plane) and a
 tank whose walls are ``layers`` lattice rows of dummy particles outside its box. Named initial fields:
 ``rest``, ``hydrostatic`` (p = p_b + rho0 |g| (y_top - y) in each block), ``taylor_green``, ``extensional``
-(u = U (x - x_c), v = -U (y - y_c) about the centre of the fluid) and ``acoustic_wave`` (u = U sin(k (x - x_lo)),
+(u = U (x - x_c), v = -U (y - y_c) about the centre of the fluid), ``elliptical_drop`` (u = -U x, v = U y,
+p = rho0 U^2 (R^2 - r^2) / 2) and ``acoustic_wave`` (u = U sin(k (x - x_lo)),
 k = 2 pi / domain length, rho = rho0: a standing acoustic wave).
 """
 from __future__ import annotations
@@ -65,19 +67,35 @@ def tank_walls(cfg: CaseConfig) -> np.ndarray:
     return pts[~inside]
 
 
+def fluid_points(block, dx: float) -> np.ndarray:
+    pts = lattice(block.lo, block.hi, dx)
+    if block.shape == "ellipse":
+        centre = 0.5 * (np.asarray(block.lo) + np.asarray(block.hi))
+        semi = 0.5 * (np.asarray(block.hi) - np.asarray(block.lo))
+        pts = pts[np.sum(((pts - centre) / semi) ** 2, axis=1) <= 1.0]
+    return pts
+
+
 def build(cfg: CaseConfig) -> Scene:
     n, dx, rho0 = cfg.dim, cfg.dx, cfg.fluid.rho0
-    blocks = [lattice(b.lo, b.hi, dx) for b in cfg.geometry.fluid]
+    blocks = [fluid_points(b, dx) for b in cfg.geometry.fluid]
     fluid = np.concatenate(blocks)
     tops = np.concatenate([np.full(len(p), b.hi[1]) for p, b in zip(blocks, cfg.geometry.fluid)])
-    walls = tank_walls(cfg) if cfg.geometry.tank is not None else np.zeros((0, n))
+    walls = [tank_walls(cfg)] if cfg.geometry.tank is not None else []
+    wall_vel = [np.zeros_like(walls[0])] if walls else []
+    for block in cfg.geometry.walls:
+        pts = lattice(block.lo, block.hi, dx)
+        walls.append(pts)
+        wall_vel.append(np.tile(np.asarray(block.velocity or [0.0] * n, float), (len(pts), 1)))
+    walls = np.concatenate(walls) if walls else np.zeros((0, n))
+    wall_vel = np.concatenate(wall_vel) if wall_vel else np.zeros((0, n))
     lo, hi, periodic = _domain(cfg, np.concatenate([fluid, walls]))
 
     p, vel = _initial(cfg, fluid, tops, lo, hi)
     rho_f = rho0 + (p - cfg.fluid.p_b) / cfg.fluid.c0**2
     pos = np.concatenate([fluid, walls])
     rho = np.concatenate([rho_f, np.full(len(walls), rho0)])
-    vel = np.concatenate([vel, np.zeros_like(walls)])
+    vel = np.concatenate([vel, wall_vel])
     kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.int8)
     return Scene(pos=pos, vel=vel, rho=rho, mass=rho * dx**n, kind=kind, lo=lo, hi=hi, periodic=periodic)
 
@@ -108,10 +126,14 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
         vel[:, 0] = -init.U * np.cos(k * X) * np.sin(k * Y)
         vel[:, 1] = init.U * np.sin(k * X) * np.cos(k * Y)
         p = p_b - 0.25 * rho0 * init.U**2 * (np.cos(2 * k * X) + np.cos(2 * k * Y))
-    elif init.type == "extensional":
+    elif init.type in ("extensional", "elliptical_drop"):
         centre = 0.5 * (x.min(axis=0) + x.max(axis=0))
-        vel[:, 0] = init.U * (x[:, 0] - centre[0])
-        vel[:, 1] = -init.U * (x[:, 1] - centre[1])
+        sign = 1.0 if init.type == "extensional" else -1.0
+        vel[:, 0] = sign * init.U * (x[:, 0] - centre[0])
+        vel[:, 1] = -sign * init.U * (x[:, 1] - centre[1])
+        if init.type == "elliptical_drop":  # p = rho0 A0^2 (R^2 - r^2) / 2 (Monaghan 1994)
+            R = 0.5 * (x[:, 0].max() - x[:, 0].min() + cfg.dx)
+            p = p_b + 0.5 * rho0 * init.U**2 * (R**2 - np.sum((x - centre) ** 2, axis=1))
     elif init.type == "acoustic_wave":
         vel[:, 0] = init.U * np.sin(2.0 * math.pi * (x[:, 0] - lo[0]) / (hi[0] - lo[0]))
     return p, vel

@@ -26,6 +26,7 @@ from .eos import StateEquation
 from .kernels import SmoothingKernel
 from .neighbors import CellGrid
 from .particles import FLUID, WALL, Particles
+from .shifting import Shifting
 from .viscosity import REGISTRY, Context
 from .viscosity import bulk as bulk_term
 from .walls import AdamiWalls
@@ -51,6 +52,9 @@ class Solver:
         dd = cfg.density_diffusion
         self.diffusion = DensityDiffusion(dd.type, dd.delta, cfg.h, cfg.fluid.c0, self.p, self.grid,
                                           self.kernel) if dd.type != "none" else None
+        sh = cfg.shifting
+        self.shifting = Shifting(sh.R, sh.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, self.p, self.grid,
+                                 self.kernel) if sh.type != "none" else None
         model = REGISTRY[cfg.viscosity.model]
         ctx = Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
         self.effective = model.effective(cfg.viscosity.params, ctx)
@@ -184,7 +188,16 @@ class Solver:
                 ("integrate", lambda: self._kick_density(dt)),
                 ("forces", self._forces),
                 ("integrate", lambda: self._kick(dt)),
-                ("integrate", lambda: self._account_dissipation(dt)))
+                ("integrate", lambda: self._account_dissipation(dt))) + self._shift_phases()
+
+    def _shift_phases(self):
+        if self.shifting is None:
+            return ()
+        return (("shifting", lambda: self.shifting.apply(self._max_speed())), ("neighbours", self._sort))
+
+    def _max_speed(self) -> float:
+        self._extremes()
+        return float(self.extremes[0])
 
     def step(self, max_dt: float = math.inf) -> float:
         dt = min(self.time_step(), max_dt)

@@ -15,7 +15,8 @@ def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
     # t <= 0.1: before particle disorder (no shifting yet) adds its own dissipation, which by t = 0.5 more than
     # doubles the decay rate at nx = 30
     overrides = ["params.nx=30", "time.end=0.1", "output.frame_interval=null", "output.snapshot_interval=null",
-                 "output.diagnostics_every=5"]
+                 "output.diagnostics_every=5", "shifting.type=none",
+                 "viscosity={model: artificial, alpha: 8 * (U * L / Re) / (h_over_dx * L / nx * 10 * U)}"]
     cfg = config.load(CASES / "taylor_green.yaml", overrides)
     result = run_case("taylor_green", tmp_path, *overrides)
     diag = read_csv(result.folder / "diagnostics.csv")

@@ -1,0 +1,35 @@
+name: poiseuille
+description: >
+  Start-up of plane Poiseuille flow (Morris, Fox & Zhu 1997): plates at y = 0 and L, periodic in x, fluid at rest
+  driven by the body force F; u_max = F L^2 / (8 nu), Re = u_max L / nu = 0.0125. Error of the row-averaged
+  velocity against the series solution, in channel.csv and metrics.json.
+params:
+  L: 1.0e-3
+  ny: 40          # particles across the channel
+  nx: 16          # particles along the (periodic) channel
+  nu: 1.0e-6
+  F: 1.0e-4
+  layers: 4       # wall rows: the kernel support (2 h = 4 dx)
+dim: 2
+dx: L / ny
+kernel: {type: wendland_c2, h_over_dx: 2.0}
+fluid: {rho0: 1000.0, c0: 0.01}
+gravity: [F, 0.0]
+domain: {lo: [0.0, -layers * L / ny], hi: [nx * L / ny, L + layers * L / ny], periodic: [true, false]}
+geometry:
+  fluid:
+    - {lo: [0.0, 0.0], hi: [nx * L / ny, L]}
+  walls:
+    - {lo: [0.0, -layers * L / ny], hi: [nx * L / ny, 0.0]}
+    - {lo: [0.0, L], hi: [nx * L / ny, L + layers * L / ny]}
+walls: {slip: no_slip}
+viscosity: {model: morris, nu: nu}
+reference: {U: F * L**2 / (8 * nu), L: L}
+probes: {channel: {flow: poiseuille, L: L}}
+time: {end: 1.0}
+output:
+  diagnostics_every: 100
+  snapshot_interval: 0.25
+  frame_interval: 0.05
+  color_by: speed
+  color_range: [0.0, F * L**2 / (8 * nu)]
