@@ -1,0 +1,30 @@
+"""The cheap validation cases to a pass/fail bound (coarse resolutions; tools/validate.py runs the bars)."""
+import pytest
+
+from helpers import run_case
+
+QUIET = "output.frame_interval=null"
+
+
+@pytest.mark.parametrize("case, overrides, bound", [
+    # steady-state profile error / u_max; measured 1.2 % (Poiseuille) and 0.11 % (Couette) at ny = 20
+    ("poiseuille", ["params.ny=20", "params.nx=12"], 0.02),
+    ("couette", ["params.ny=20", "params.nx=12"], 0.01),
+])
+def test_channel_start_up_against_the_series_solution(tmp_path, case, overrides, bound):
+    m = run_case(case, tmp_path, *overrides, QUIET).metrics
+    assert m["profile_error_final"] < bound, m
+
+
+def test_elliptical_drop_semi_axes(tmp_path):
+    m = run_case("elliptical_drop", tmp_path, "params.R_over_dx=20", QUIET).metrics
+    assert m["semi_axis_error"] < 0.02, m  # measured 0.9 % at R/dx = 20, 1.2 % at R/dx = 40
+
+
+def test_taylor_green_with_and_without_shifting(tmp_path):
+    shifted = run_case("taylor_green", tmp_path / "a", "params.nx=30", "time.end=1.0", QUIET).metrics
+    assert shifted["l1_velocity_error"] < 0.02 and shifted["decay_rate_relative_error"] < 0.03, shifted
+    plain = run_case("taylor_green", tmp_path / "b", "params.nx=30", "time.end=1.0", "shifting.type=none",
+                     QUIET).metrics
+    # particle disorder without shifting: a decay rate and velocity error several times larger
+    assert plain["l1_velocity_error"] > 3 * shifted["l1_velocity_error"], plain
