@@ -37,7 +37,10 @@ class FrontProbe:
 
     def finish(self):
         self.log.close()
-        return references.front_errors(np.array(self.T), np.array(self.Z))
+        T, Z = np.array(self.T), np.array(self.Z)
+        ko = references.front_errors(T, Z, path=references.KOSHIZUKA_OKA_FRONT)
+        return {**references.front_errors(T, Z), "front_error_mean_koshizuka_oka": ko["front_error_mean"],
+                "front_error_max_koshizuka_oka": ko["front_error_max"]}
 
 
 class ExtensionalProbe:

@@ -1,73 +1,190 @@
-"""Benchmark (not a test): particle-steps/s of the 2-D dam break and the split of a step between its parts.
+"""Benchmark (not a test): particle-steps/s, pair interactions/s, the split of a step, memory, against the bare
+pair loop on the same neighbour lists.
 
-    python tools/bench.py [--particles 1e5] [--steps 20] [--repeats 3] [--arch cpu|gpu] [--h-over-dx 2]
+    python tools/bench.py [--cases dam2d_1e4 dam2d_1e5 ...] [--steps 20] [--repeats 3] [--arch cpu|gpu]
 
-Median of the repeats after a warm-up; the JIT compile and warm-up time are printed apart.
+Cases: dam2d_1e4, dam2d_1e5, dam2d_1e6 (2-D dam break, h = 2 dx, Wendland C2, artificial viscosity, delta-SPH,
+walls), tg2d_1e5 (Taylor-Green with Monaghan-Gingold) and dam3d_2e5 (3-D dam break, h = 1.5 dx). Default: all but
+dam2d_1e6 and dam3d_2e5 (add them by name). Figures are medians of the repeats after a warm-up; the start-up
+(scene, fields, JIT compile or offline-cache load) is timed apart.
 """
 import argparse
 import math
+import resource
 import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import taichi as ti
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_sph import config  # noqa: E402
-from taichi_sph.runner import make_solver  # noqa: E402
+from taichi_sph import config, output  # noqa: E402
+from taichi_sph.render import FrameRenderer  # noqa: E402
+from taichi_sph.runner import _view_box, color_values, make_solver  # noqa: E402
 
 
-def resolution_for(particles: float, h_over_dx: float) -> int:
-    """a/dx giving about ``particles`` in the dam break (fluid 2 (a/dx)^2, walls ~4a+6a long, 2 h/dx layers)."""
+def dam_break(n_target: float, dim: int, h_over_dx: float):
     layers = math.ceil(2 * h_over_dx)
-    n = 10
-    while 2 * n * n + layers * 10 * n < particles:
+    n = 8
+    count = (lambda k: 2 * k**2 + layers * 10 * k) if dim == 2 else (lambda k: 2 * k**3 + layers * 14 * k**2)
+    while count(n) < n_target:
         n += 1
-    return n
+    case = "dam_break" if dim == 2 else "dam_break_3d"
+    return case, [f"params.a_over_dx={n}", f"kernel.h_over_dx={h_over_dx}"]
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--particles", type=float, default=1e5)
-    ap.add_argument("--steps", type=int, default=20)
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--arch", choices=["cpu", "gpu"], default="cpu")
-    ap.add_argument("--h-over-dx", type=float, default=2.0)
-    args = ap.parse_args()
-    n = resolution_for(args.particles, args.h_over_dx)
-    cfg = config.load(ROOT / "cases" / "dam_break.yaml",
-                      [f"params.a_over_dx={n}", f"kernel.h_over_dx={args.h_over_dx}", f"arch={args.arch}"])
+def taylor_green(n_target: float):
+    return "taylor_green", [f"params.nx={int(round(math.sqrt(n_target)))}"]
+
+
+CASES = {
+    "dam2d_1e4": lambda: dam_break(1e4, 2, 2.0),
+    "dam2d_1e5": lambda: dam_break(1e5, 2, 2.0),
+    "dam2d_1e6": lambda: dam_break(1e6, 2, 2.0),
+    "tg2d_1e5": lambda: taylor_green(1e5),
+    "dam3d_2e5": lambda: dam_break(2e5, 3, 1.5),
+}
+
+
+@ti.data_oriented
+class BareLoop:
+    """The machine's pair-loop limit: sum one scalar, W(r), over the same neighbour lists."""
+
+    def __init__(self, solver):
+        self.s = solver
+        self.out = ti.field(solver.p.dtype, solver.p.n)
+        self.pairs = ti.field(ti.i64, ())
+
+    @ti.func
+    def _w(self, i, j, dr, r, acc: ti.template()):
+        acc += self.s.kernel.W(r)
+
+    @ti.func
+    def _count(self, i, j, dr, r, acc: ti.template()):
+        acc += 1
+
+    @ti.kernel
+    def run(self):
+        for i in self.s.p.pos:
+            acc = ti.cast(0.0, self.s.p.dtype)
+            self.s.grid.for_each_neighbor(i, self.s.p.pos, self._w, acc)
+            self.out[i] = acc
+
+    @ti.kernel
+    def count(self):
+        self.pairs[None] = 0
+        for i in self.s.p.pos:
+            acc = 0
+            self.s.grid.for_each_neighbor(i, self.s.p.pos, self._count, acc)
+            self.pairs[None] += acc
+
+
+def field_bytes(obj, seen=None) -> int:
+    """Bytes of the Taichi fields reachable from obj's attributes (each field once)."""
+    seen = set() if seen is None else seen
+    total = 0
+    for value in vars(obj).values():
+        if id(value) in seen:
+            continue
+        seen.add(id(value))
+        if isinstance(value, (ti.Field, ti.MatrixField)):
+            n_comp = value.n * value.m if isinstance(value, ti.MatrixField) else 1
+            size = int(np.prod(value.shape)) if value.shape else 1
+            total += size * n_comp * np.dtype(ti.lang.util.to_numpy_type(value.dtype)).itemsize
+        elif hasattr(value, "__dict__") and type(value).__module__.startswith("taichi_sph"):
+            total += field_bytes(value, seen)
+    return total
+
+
+def timed(call, repeats: int):
+    times = []
+    for _ in range(repeats):
+        ti.sync()
+        start = time.perf_counter()
+        call()
+        ti.sync()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), times
+
+
+def bench(name: str, args):
+    case, overrides = CASES[name]()
+    cfg = config.load(ROOT / "cases" / f"{case}.yaml", overrides + [f"arch={args.arch}"])
     start = time.perf_counter()
     scene, solver = make_solver(cfg)
     for _ in range(3):
         solver.step()
     ti.sync()
-    warm = time.perf_counter() - start
-    total = len(scene.pos)
-    rates, splits = [], []
-    for _ in range(args.repeats):
-        ti.sync()
-        t0 = time.perf_counter()
-        for _ in range(args.steps):
-            solver.step()
-        ti.sync()
-        rates.append(total * args.steps / (time.perf_counter() - t0))
+    startup = time.perf_counter() - start
+    n = len(scene.pos)
+    step_s, _ = timed(lambda: [solver.step() for _ in range(args.steps)], args.repeats)
+    step_s /= args.steps
     solver.profile = {}
     for _ in range(args.steps):
         solver.step()
-    split = solver.profile
+    split, solver.profile = solver.profile, None
+    bare = BareLoop(solver)
+    bare.run()
+    bare.count()
+    pairs = int(bare.pairs[None])
+    bare_s, _ = timed(bare.run, max(args.repeats, 5))
+    passes = 2 + int(solver.diffusion is not None and solver.diffusion.renormalised) + 1  # density x2, grad, forces
+    out = output_cost(cfg, scene, solver)
+    per_sim_s = 1.0 / solver.dt
+    share = (out["frame_s"] / cfg.output.frame_interval if cfg.output.frame_interval else 0) + \
+        (out["snapshot_s"] / cfg.output.snapshot_interval if cfg.output.snapshot_interval else 0)
+    fields = field_bytes(solver)
+    print(f"\n== {name}: {case} {' '.join(overrides)}, {n} particles ({scene.n_fluid} fluid), arch {args.arch}")
+    print(f"start-up (scene, fields, JIT compile or cache load, 3 steps): {startup:.2f} s")
+    print(f"full step: {1e3 * step_s:.2f} ms -> {n / step_s:.3g} particle-steps/s (median of {args.repeats} x "
+          f"{args.steps} steps)")
+    print(f"pairs inside the support: {pairs / n:.1f} per particle; {passes} neighbour passes a step -> "
+          f"{passes * pairs / step_s:.3g} pair interactions/s")
+    print(f"bare pair loop (sum W over the same lists): {1e3 * bare_s:.2f} ms -> {pairs / bare_s:.3g} pairs/s; "
+          f"full step = {step_s / bare_s:.2f} x bare loop")
     busy = sum(split.values())
-    print(f"2-D dam break, a/dx = {n}, h = {args.h_over_dx:g} dx, {total} particles ({scene.n_fluid} fluid), "
-          f"arch {args.arch}")
-    print(f"start-up (scene, fields, JIT compile or cache load, 3 steps): {warm:.2f} s")
-    print(f"particle-steps/s: median {statistics.median(rates):.3g} of {args.repeats} x {args.steps} steps "
-          f"(min {min(rates):.3g}, max {max(rates):.3g})")
-    print("split of a step (synchronised timing, " + f"{1e3 * busy / args.steps:.1f} ms a step):")
-    for part, seconds in sorted(split.items(), key=lambda kv: -kv[1]):
-        print(f"  {part:11s} {100 * seconds / busy:5.1f} %  {1e3 * seconds / args.steps:7.2f} ms")
+    print("split of a step: " + ", ".join(f"{k} {100 * v / busy:.0f} %" for k, v in
+                                        sorted(split.items(), key=lambda kv: -kv[1])))
+    print(f"output: frame {1e3 * out['frame_s']:.1f} ms, snapshot {1e3 * out['snapshot_s']:.1f} ms; at the case's "
+          f"rates {100 * share / (step_s * per_sim_s + share):.1f} % of wall time")
+    print(f"memory: Taichi fields {fields / 1e6:.1f} MB = {fields / n:.0f} bytes/particle; process peak RSS "
+          f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3:.0f} MB")
+
+
+def output_cost(cfg, scene, solver) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        renderer = FrameRenderer(len(scene.pos), cfg.dim, *_view_box(cfg, scene), cfg.dx, cfg.output.image_size,
+                                 cfg.output.renderer)
+
+        def frame():
+            state = solver.p.state()
+            values, _, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
+            renderer.render(solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png")
+
+        def snapshot():
+            state = solver.checkpoint()
+            output.write_snapshot(Path(tmp) / "s.npz", state)
+            if cfg.output.vtk:
+                output.write_vtu(Path(tmp) / "s.vtu", state)
+
+        frame()
+        return {"frame_s": timed(frame, 3)[0], "snapshot_s": timed(snapshot, 3)[0]}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", nargs="+", default=["dam2d_1e4", "dam2d_1e5", "tg2d_1e5"], choices=list(CASES))
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--arch", choices=["cpu", "gpu"], default="cpu")
+    args = ap.parse_args()
+    for name in args.cases:
+        bench(name, args)
 
 
 if __name__ == "__main__":
