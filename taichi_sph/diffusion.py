@@ -5,7 +5,8 @@
     psi_ij = 2 (rho_j - rho_i) r_ji / r^2 - (<grad rho>_i^L + <grad rho>_j^L)   (Antuono et al. 2010)
 
 with the renormalised gradient <grad rho>_i^L = L_i^-1 sum_j (rho_j - rho_i) grad_i W_ij V_j,
-L_i = sum_j r_ji (x) grad_i W_ij V_j. With grad_i W_ij = -r_ij F the pair term is
+L_i = sum_j r_ji (x) grad_i W_ij V_j, computed during the force pass of the previous step (at the positions the
+next step starts from) and by ``renormalised_gradient`` at start-up. With grad_i W_ij = -r_ij F the pair term is
 psi_ij . grad_i W_ij = [2 (rho_j - rho_i) + (<grad rho>_i^L + <grad rho>_j^L) . r_ij] F(r). Fluid pairs only.
 """
 import taichi as ti
@@ -31,7 +32,8 @@ class DensityDiffusion:
         return self.coef * psi * self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
 
     @ti.func
-    def _gradient_terms(self, i, j, dr, r, acc: ti.template()):
+    def gradient_terms(self, i, j, dr, r, acc: ti.template()):
+        """Accumulate L_i (acc.L) and the unrenormalised gradient (acc.g) over fluid neighbours."""
         if self.p.kind[j] == FLUID:
             vf = self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
             acc.L += dr.outer_product(dr) * vf
@@ -42,8 +44,12 @@ class DensityDiffusion:
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 acc = self.Sums(L=ti.Matrix.zero(self.p.dtype, self.p.dim, self.p.dim), g=self.p.pos[i] * 0.0)
-                self.grid.for_each_neighbor(i, self.p.pos, self._gradient_terms, acc)
-                g = acc.g
-                if ti.abs(acc.L.determinant()) > 1e-3:
-                    g = acc.L.inverse() @ acc.g
-                self.grad_rho[i] = g
+                self.grid.for_each_neighbor(i, self.p.pos, self.gradient_terms, acc)
+                self.store_gradient(i, acc)
+
+    @ti.func
+    def store_gradient(self, i, acc: ti.template()):
+        g = acc.g
+        if ti.abs(acc.L.determinant()) > 1e-3:
+            g = acc.L.inverse() @ acc.g
+        self.grad_rho[i] = g

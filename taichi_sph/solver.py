@@ -75,8 +75,12 @@ class Solver:
         self.power = ti.field(ti.f64, ())  # viscous dissipation power sum_a m_a v_a . a_visc_a
         self.dissipated = ti.field(ti.f64, ())  # its time integral
         self.sums = ti.field(ti.f64, 5)  # E_kin, E_pot, E_int, max |v|, max |rho - rho0| / rho0
+        # the renormalised density gradient (Antuono delta-SPH) rides along the force pass: one traversal less
+        self.fused_gradient = self.diffusion is not None and self.diffusion.renormalised
+        extra = dict(L=ti.types.matrix(cfg.dim, cfg.dim, dtype), g=ti.types.vector(cfg.dim, dtype)) \
+            if self.fused_gradient else {}
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
-                                     p_i=dtype)
+                                     p_i=dtype, **extra)
         self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
         self.dt0 = None
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
@@ -94,6 +98,8 @@ class Solver:
 
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
+        if ti.static(self.fused_gradient):
+            self.diffusion.gradient_terms(i, j, dr, r, acc)
         grad = self.kernel.grad(dr, r)
         rho_j = self.p.rho[j]
         acc.a -= self.p.mass[j] * (acc.p_i + self.eos.pressure(rho_j) / rho_j**2) * grad
@@ -125,8 +131,10 @@ class Solver:
             if self.p.kind[i] == FLUID:
                 rho_i = self.p.rho[i]
                 zero = self.p.pos[i] * 0.0
-                acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i) / rho_i**2)
+                acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i) / rho_i**2)  # L, g start at 0
                 self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
+                if ti.static(self.fused_gradient):
+                    self.diffusion.store_gradient(i, acc)
                 a = acc.a + acc.visc
                 if ti.static(self.has_gravity):
                     a += self.gravity.value()
@@ -162,11 +170,6 @@ class Solver:
         self.grid.build(self.p.pos)
         self.p.reorder(self.grid.order)
 
-    def _density_rate(self):
-        if self.diffusion is not None and self.diffusion.renormalised:
-            self.diffusion.renormalised_gradient()
-        self._density_pass()
-
     def _forces(self):
         if self.walls is not None:
             self.walls.extrapolate()
@@ -175,7 +178,9 @@ class Solver:
     def _rates(self):
         """Neighbour search and both passes at the current state (start-up)."""
         self._sort()
-        self._density_rate()
+        if self.fused_gradient:
+            self.diffusion.renormalised_gradient()
+        self._density_pass()
         self._forces()
 
     def _phases(self, dt: float):
@@ -184,7 +189,7 @@ class Solver:
                 ("density", self._density_pass),  # at x^n (lists still valid), v^(n+1/2)
                 ("integrate", lambda: self._drift(dt)),
                 ("neighbours", self._sort),
-                ("density", self._density_rate),  # at x^(n+1), v^(n+1/2)
+                ("density", self._density_pass),  # at x^(n+1), v^(n+1/2)
                 ("integrate", lambda: self._kick_density(dt)),
                 ("forces", self._forces),
                 ("integrate", lambda: self._kick(dt)),
