@@ -47,6 +47,7 @@ class Block:
     lo: A[list[float], "lower corner (m)"]
     hi: A[list[float], "upper corner (m)"]
     shape: A[Literal["box", "ellipse"], "the box, or the ellipse (ellipsoid) inscribed in it"] = "box"
+    wave: A[Optional[list[float]], "[amplitude, wavelength] (m): top surface y = hi + A cos(2 pi (x - lo) / L)"] = None
 
 
 @dataclass
@@ -166,6 +167,7 @@ class ProbesConfig:
     channel: A[Optional[ChannelProbe], "profile against the Poiseuille/Couette series (channel.csv)"] = None
     taylor_green: A[bool, "velocity errors and decay rate against the exact vortex (taylor_green.csv)"] = False
     elliptical_drop: A[bool, "semi-axes against the Monaghan 1994 ODE (semi_axes.csv)"] = False
+    standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (geometry.fluid.0.wave)"] = False
 
 
 @dataclass

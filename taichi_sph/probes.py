@@ -227,8 +227,42 @@ class EllipticalDropProbe:
                                        abs(m["b"] - m["b_exact"]) / m["b_exact"])}
 
 
+class StandingWaveProbe:
+    """Standing gravity wave: the kinetic-energy maxima (twice a period) decay like the mechanical energy,
+    exp(-4 nu k^2 t) (Lighthill 1978; Colagrossi et al. 2013), k = 2 pi / wavelength. Fits the decay rate of the
+    maxima after the first period against 4 nu k^2 (nu: the model's shear viscosity)."""
+
+    def __init__(self, cfg, solver, folder, resume):
+        block = cfg.geometry.fluid[0]
+        if block.wave is None or solver.effective is None:
+            raise ConfigError("probes.standing_wave: needs geometry.fluid.0.wave and a viscous model")
+        k = 2.0 * math.pi / block.wave[1]
+        g = abs(cfg.gravity[1]) if cfg.gravity else 0.0
+        self.expected = 4.0 * solver.effective.nu * k**2
+        self.period = 2.0 * math.pi / math.sqrt(g * k * math.tanh(k * (block.hi[1] - block.lo[1])))
+        self.t, self.E = [], []
+        if resume:
+            old = output.read_csv(folder / "diagnostics.csv")
+            self.t, self.E = list(old["t"]), list(old["kinetic"])
+
+    def record(self, t, row, state):
+        self.t.append(t)
+        self.E.append(row["kinetic"])
+
+    def finish(self):
+        t, E = np.array(self.t), np.array(self.E)
+        peaks = [k for k in range(1, len(E) - 1) if E[k] >= E[k - 1] and E[k] > E[k + 1] and t[k] > self.period]
+        out = {"energy_decay_expected": self.expected, "wave_period": self.period, "kinetic_peaks": len(peaks)}
+        if len(peaks) >= 3:
+            rate = -np.polyfit(t[peaks], np.log(E[peaks]), 1)[0]
+            out.update(energy_decay_measured=float(rate),
+                       energy_decay_relative_error=float(abs(rate - self.expected) / self.expected))
+        return out
+
+
 PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay": AcousticDecayProbe,
-          "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe}
+          "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe,
+          "standing_wave": StandingWaveProbe}
 
 
 def make_probes(cfg, solver, folder, resume: bool = False):

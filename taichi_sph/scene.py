@@ -67,8 +67,21 @@ def tank_walls(cfg: CaseConfig) -> np.ndarray:
     return pts[~inside]
 
 
+def surface(block, x: np.ndarray) -> np.ndarray:
+    """Height of the block's top surface above x (a cosine wave where ``wave`` is given)."""
+    if block.wave is None:
+        return np.full(len(x), block.hi[1])
+    amplitude, length = block.wave
+    return block.hi[1] + amplitude * np.cos(2.0 * np.pi * (x[:, 0] - block.lo[0]) / length)
+
+
 def fluid_points(block, dx: float) -> np.ndarray:
-    pts = lattice(block.lo, block.hi, dx)
+    lo, hi = list(block.lo), list(block.hi)
+    if block.wave is not None:
+        hi[1] += abs(block.wave[0])
+    pts = lattice(lo, hi, dx)
+    if block.wave is not None:
+        pts = pts[pts[:, 1] < surface(block, pts)]
     if block.shape == "ellipse":
         centre = 0.5 * (np.asarray(block.lo) + np.asarray(block.hi))
         semi = 0.5 * (np.asarray(block.hi) - np.asarray(block.lo))
@@ -80,7 +93,7 @@ def build(cfg: CaseConfig) -> Scene:
     n, dx, rho0 = cfg.dim, cfg.dx, cfg.fluid.rho0
     blocks = [fluid_points(b, dx) for b in cfg.geometry.fluid]
     fluid = np.concatenate(blocks)
-    tops = np.concatenate([np.full(len(p), b.hi[1]) for p, b in zip(blocks, cfg.geometry.fluid)])
+    tops = np.concatenate([surface(b, p) for p, b in zip(blocks, cfg.geometry.fluid)])
     walls = [tank_walls(cfg)] if cfg.geometry.tank is not None else []
     wall_vel = [np.zeros_like(walls[0])] if walls else []
     for block in cfg.geometry.walls:

@@ -49,9 +49,17 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
         assert window, viewer.stderr.read() if viewer.poll() is not None else "no window"
         xdotool(display, "windowfocus", window[0])
         time.sleep(1.5)  # let it run a little
-        for key in ("c", "m", "space", "n", "s", "r"):
+        for key in ("c", "m", "space", "n"):
             xdotool(display, "key", key)
             time.sleep(1.0)
+        shot = tmp_path / "screenshot_000.png"
+        for _ in range(10):  # a loaded machine can drop a synthetic key: send s until the screenshot is there
+            xdotool(display, "key", "s")
+            time.sleep(2.0)
+            if shot.is_file():
+                break
+        xdotool(display, "key", "r")
+        time.sleep(1.0)
         xdotool(display, "key", "Escape")
         out, err = viewer.communicate(timeout=60)
     finally:

@@ -1,12 +1,12 @@
 """Speed against error: sweep resolution x viscous model for a case; CSV and a log-log plot of error against wall
 time and against particle count, one line per model.
 
-    python tools/speed_vs_error.py [--case taylor_green poiseuille] [--models morris monaghan_gingold artificial]
+    python tools/speed_vs_error.py [--case taylor_green standing_wave poiseuille] [--models morris ...]
                                    [--resolutions 20 30 50] [--out report/speed_vs_error]
 
-Defaults: Taylor-Green (L1 velocity error at t = 2, shifting on) over nx = 20, 30, 50 and Poiseuille (steady
-profile error) over ny = 10, 20, 40, each for Morris, Monaghan-Gingold and the artificial viscosity with the same
-nu (alpha = 2 (n + 2) nu / (h c0)). (The standing-wave case of the issue is not built yet.)
+Defaults: Taylor-Green (L1 velocity error at t = 2, shifting on) over nx = 20, 30, 50 and the standing wave
+(energy-decay rate error) over H/dx = 20, 30, 40, each for Morris, Monaghan-Gingold and the artificial viscosity
+with the same nu (alpha = 2 (n + 2) nu / (h c0)); Poiseuille (steady profile error) on request.
 """
 import argparse
 import csv
@@ -27,7 +27,9 @@ from taichi_sph.runner import run  # noqa: E402
 SWEEPS = {  # case: (resolution param, default resolutions, error metric, nu expression, extra overrides)
     "taylor_green": ("nx", [20, 30, 50], "l1_velocity_error", "U * L / Re", []),
     "poiseuille": ("ny", [10, 20, 40], "profile_error_final", "nu", []),
+    "standing_wave": ("H_over_dx", [20, 30, 40], "energy_decay_relative_error", "nu", []),
 }
+DEFAULT_CASES = ["taylor_green", "standing_wave"]
 
 
 def viscosity(model: str, nu: str, dim: int) -> str:
@@ -79,7 +81,7 @@ def plot(case: str, rows, out: Path) -> Path:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--case", nargs="+", default=list(SWEEPS), choices=list(SWEEPS))
+    ap.add_argument("--case", nargs="+", default=DEFAULT_CASES, choices=list(SWEEPS))
     ap.add_argument("--models", nargs="+", default=["morris", "monaghan_gingold", "artificial"])
     ap.add_argument("--resolutions", type=int, nargs="+")
     ap.add_argument("--out", default="report/speed_vs_error")

@@ -56,6 +56,10 @@ CHECKS = [
           resolution="nx"),
     Check("acoustic_decay MG+bulk", "acoustic_decay", "gamma_relative_error", 0.05,
           ["time.end=1.0", "viscosity.bulk={kappa: 0.1}"], ["viscosity.bulk={kappa: 0.1}"], resolution="nx"),
+    Check("standing_wave MG", "standing_wave", "energy_decay_relative_error", 0.03, [], ["params.H_over_dx=60"],
+          resolution="H_over_dx"),
+    Check("standing_wave Morris", "standing_wave", "energy_decay_relative_error", 0.03, ["viscosity.model=morris"],
+          ["params.H_over_dx=60", "viscosity.model=morris"], resolution="H_over_dx"),
     Check("extensional_patch MG", "extensional_patch", "dissipation_ratio", 0.02, ["params.n=80", "time.end=0.001"],
           ["params.n=160", "time.end=0.001"], target=1.0, resolution="n"),
     Check("extensional_patch Morris", "extensional_patch", "dissipation_ratio", 0.02,
@@ -63,7 +67,6 @@ CHECKS = [
           ["params.n=160", "time.end=0.001", "viscosity.model=morris"], target=0.5, resolution="n"),
 ]
 NOT_YET = {
-    "standing_wave": "not built yet: needs a free-surface initial elevation and long runs (see the issue note)",
     "decelerating_channel": "not built: needs inflow/outflow or splitting-merging (Sun et al. 2019), see the note",
 }
 

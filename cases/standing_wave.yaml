@@ -1,0 +1,34 @@
+name: standing_wave
+description: >
+  Small-amplitude standing gravity wave in a tank with free-slip walls (Colagrossi et al. 2013; the seed's
+  "standing wave decay"): depth H, wavelength 2H, surface y = H + A cos(k x), A = 0.05 H, Re = H sqrt(g H) / nu
+  = 626. Mechanical energy decays as exp(-4 nu k^2 t) (Lighthill 1978); the kinetic-energy maxima give the
+  fitted rate in metrics.json. MG should converge to it; Morris should not (free surface).
+params:
+  H: 1.0
+  H_over_dx: 30
+  A: 0.05
+  nu: 0.005
+  g: 9.81
+dim: 2
+dx: H / H_over_dx
+kernel: {type: wendland_c2, h_over_dx: 2.0}
+fluid: {rho0: 1000.0, c0: 15.0}
+gravity: [0.0, -g]
+geometry:
+  fluid:
+    - {lo: [0.0, 0.0], hi: [H, H], wave: [A * H, 2 * H]}
+  tank: {lo: [0.0, 0.0], hi: [H, H + 1.5 * A * H]}
+initial: {type: hydrostatic}
+walls: {slip: free_slip}
+density_diffusion: {type: antuono, delta: 0.02}   # delta = 0.1 adds ~0.17/s of numerical damping at H/dx = 30;
+                                                 # none grows unstable at H/dx = 60
+viscosity: {model: monaghan_gingold, nu: nu}
+reference: {U: sqrt(g * H), L: H}
+probes: {standing_wave: true}
+time: {end: 6.0}
+output:
+  diagnostics_every: 5
+  frame_interval: 0.1
+  color_by: pressure
+  color_range: [0.0, 1000 * g * H]
