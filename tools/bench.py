@@ -133,7 +133,7 @@ def bench(name: str, args):
     bare.count()
     pairs = int(bare.pairs[None])
     bare_s, _ = timed(bare.run, max(args.repeats, 5))
-    passes = 2 + int(solver.diffusion is not None and solver.diffusion.renormalised) + 1  # density x2, grad, forces
+    passes = 3  # two density passes and the force pass (the Antuono gradient rides along the force pass)
     out = output_cost(cfg, scene, solver)
     per_sim_s = 1.0 / solver.dt
     share = (out["frame_s"] / cfg.output.frame_interval if cfg.output.frame_interval else 0) + \
