@@ -6,25 +6,17 @@ Continuum limit rho a = mu lap(v) + 2 mu grad(div v): second viscosity lambda = 
 Central pair forces: linear and angular momentum conserved exactly. (The seed slide's extra factor 2 and minus
 sign are typos: the constant K above is the one the continuum-limit test proves.)
 """
-from dataclasses import dataclass
-
 import taichi as ti
 
-from .base import Effective
-from .physical import ShearViscosity, check_shear
+from .physical import ShearViscosity as Params
+from .physical import check_shear as check
+from .physical import shear_effective
 
-
-@dataclass
-class Params(ShearViscosity):
-    pass
-
-
-def check(params: Params, path: str) -> None:
-    check_shear(params, path)
+LAMBDA_OVER_MU = 1.0  # the second viscosity its continuum limit implies
 
 
 def effective(params: Params, ctx):
-    return Effective.from_nu(params.kinematic(ctx.rho0), 1.0, ctx)
+    return shear_effective(params, ctx, LAMBDA_OVER_MU)
 
 
 @ti.data_oriented

@@ -6,25 +6,17 @@
 Continuum limit rho a = mu lap(v): behaves as a second viscosity lambda = -mu. Pair forces along v_ab, not
 r_ab: linear momentum is conserved, angular momentum is not.
 """
-from dataclasses import dataclass
-
 import taichi as ti
 
-from .base import Effective
-from .physical import ShearViscosity, check_shear
+from .physical import ShearViscosity as Params
+from .physical import check_shear as check
+from .physical import shear_effective
 
-
-@dataclass
-class Params(ShearViscosity):
-    pass
-
-
-def check(params: Params, path: str) -> None:
-    check_shear(params, path)
+LAMBDA_OVER_MU = -1.0  # the second viscosity its continuum limit implies
 
 
 def effective(params: Params, ctx):
-    return Effective.from_nu(params.kinematic(ctx.rho0), -1.0, ctx)
+    return shear_effective(params, ctx, LAMBDA_OVER_MU)
 
 
 @ti.data_oriented

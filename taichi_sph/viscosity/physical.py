@@ -3,6 +3,8 @@ from dataclasses import dataclass
 from typing import Annotated as A
 from typing import Optional
 
+from .base import Effective
+
 
 @dataclass
 class ShearViscosity:
@@ -19,3 +21,7 @@ def check_shear(params: ShearViscosity, path: str) -> None:
     value, key = (params.nu, "nu") if params.nu is not None else (params.mu, "mu")
     if value < 0:
         raise ValueError(f"{path}.{key}: expected a number >= 0, got {value}")
+
+
+def shear_effective(params: ShearViscosity, ctx, lam_over_mu: float) -> Effective:
+    return Effective.from_nu(params.kinematic(ctx.rho0), lam_over_mu, ctx)
