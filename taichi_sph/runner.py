@@ -123,6 +123,29 @@ def color_values(cfg, solver, state, field: str, value_range=None):
     return values, unit, value_range or default
 
 
+class EnergyBudget:
+    """E_kin + E_pot + E_int - (viscous work) - (delta-SPH work) is constant for a closed system without inflow
+    or moving walls: its drift over the energy that moved (max E_kin, max |E_pot - E_pot(0)|) is the closure."""
+
+    def __init__(self, previous: Path | None = None):
+        self.rows = []
+        if previous is not None:
+            old = output.read_csv(previous)
+            self.rows = [{k: float(old[k][n]) for k in ("budget", "kinetic", "potential")}
+                         for n in range(len(old["t"]))]
+
+    def record(self, row: dict) -> None:
+        self.rows.append({k: row[k] for k in ("budget", "kinetic", "potential")})
+
+    def finish(self) -> dict:
+        if not self.rows:
+            return {}
+        first, last = self.rows[0], self.rows[-1]
+        scale = max(max(r["kinetic"] for r in self.rows), max(abs(r["potential"] - first["potential"])
+                                                               for r in self.rows), 1e-300)
+        return {"energy_budget_closure": abs(last["budget"] - first["budget"]) / scale, "energy_scale": scale}
+
+
 class Run:
     """One run in its folder: the step loop with diagnostics, probes, frames and snapshots.
 
@@ -149,6 +172,7 @@ class Run:
             self.renderer = FrameRenderer(len(self.scene.pos), cfg.dim, *_view_box(cfg, self.scene), cfg.dx,
                                           cfg.output.image_size, cfg.output.renderer)
         self.diag = output.CsvLog(folder / "diagnostics.csv", append=self.resumed)
+        self.budget = EnergyBudget(folder / "diagnostics.csv" if self.resumed else None)
         self.probes = make_probes(cfg, self.solver, folder, resume=self.resumed)
         self.signal = None
 
@@ -213,6 +237,7 @@ class Run:
         solver = self.solver
         row = solver.diagnostics()
         self.diag.write(row)
+        self.budget.record(row)
         state = solver.checkpoint()
         self.error = solver.health(state) or _limits_crossed(self.cfg.stop_if, solver, row)
         if self.error:
@@ -256,6 +281,7 @@ class Run:
         if solver.effective is not None:
             metrics.update(nu=solver.effective.nu, mu=solver.effective.mu, lambda_=solver.effective.lam,
                            kappa=solver.effective.kappa, Re=reynolds(cfg, solver.effective))
+        metrics.update(self.budget.finish())
         for probe in self.probes:
             metrics.update(probe.finish())
         if self.error:
