@@ -183,6 +183,9 @@ class CaseConfig:
     precision: A[Literal["f32", "f64"], "floating-point precision"] = "f32"
     arch: A[Literal["cpu", "gpu"], "Taichi backend"] = "cpu"
     kernel: KernelConfig = field(default_factory=KernelConfig)
+    pressure_gradient: A[Literal["symmetric", "conjugate"],
+                         "p_a/rho_a^2 + p_b/rho_b^2, or (p_a + p_b)/(rho_a rho_b): the energy-conserving pair"] \
+        = "symmetric"
     gravity: A[Optional[list[float]], "body force per unit mass (m/s^2); null for none"] = None
     domain: DomainConfig = field(default_factory=DomainConfig)
     initial: InitialConfig = field(default_factory=InitialConfig)

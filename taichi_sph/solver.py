@@ -2,13 +2,15 @@
 
 Equations (PHYSICS.md), for fluid particle a:
     drho_a/dt = rho_a sum_b V_b v_ab . grad_a W_ab  [+ delta-SPH diffusion]
-    dv_a/dt   = -sum_b m_b (p_a + p_b) / (rho_a rho_b) grad_a W_ab + a_visc_a + g
-The pressure term is the energy conjugate of this continuity form (the delta-SPH pair, Antuono et al. 2010):
-the pressure work then equals minus the change of stored energy pair by pair, so E_kin + E_pot + E_int minus
-the viscous and diffusive work is conserved by the semi-discrete equations and the budget closes at the
-integrator's order (tested: 3.4e-4, 8.3e-5, 2.1e-5 as dt halves). PHYSICS.md's (p_a/rho_a^2 + p_b/rho_b^2)
-form is not that conjugate and leaves an O(Mach^2) imbalance (0.5 % of the kinetic energy in Taylor-Green, at
-any dt).
+    dv_a/dt   = -sum_b m_b P_ab grad_a W_ab + a_visc_a + g,
+    P_ab = p_a / rho_a^2 + p_b / rho_b^2  (pressure_gradient: symmetric, the default)
+    P_ab = (p_a + p_b) / (rho_a rho_b)    (pressure_gradient: conjugate; the delta-SPH pair, Antuono et al. 2010)
+The conjugate form is the energy conjugate of this continuity form: the pressure work equals minus the change of
+stored energy pair by pair, so E_kin + E_pot + E_int minus the viscous and diffusive work is conserved by the
+semi-discrete equations and the budget closes at the integrator's order (Taylor-Green: 3.4e-4, 8.3e-5, 2.1e-5 as
+dt halves). The symmetric form leaves an O(Mach^2) imbalance (0.5 % of the kinetic energy, at any dt) but holds
+fluid off walls better (with the conjugate form a near-inviscid dam break at a/dx = 20 loses a particle through
+the far wall at t = 0.47 s).
 Integrator: kick-drift-kick leapfrog with (x, rho) drifted together by the half-step velocity, second order and
 time-symmetric:
     v^(n+1/2) = v^n + dt/2 a^n,   x^(n+1) = x^n + dt v^(n+1/2),
@@ -72,6 +74,7 @@ class Solver:
             self.bulk = bulk_term.Model(cfg.viscosity.bulk, self.effective, ctx, self.kernel, self.p)
         # compile-time switches
         self.has_gravity = self.gravity is not None
+        self.conjugate_pressure = cfg.pressure_gradient == "conjugate"
         self.has_diffusion = self.diffusion is not None
         self.has_viscosity = self.viscosity is not None
         self.has_bulk = self.bulk is not None
@@ -111,7 +114,10 @@ class Solver:
             self.diffusion.gradient_terms(i, j, dr, r, acc)
         grad = self.kernel.grad(dr, r)
         rho_j = self.p.rho[j]
-        acc.a -= self.p.mass[j] * (acc.p_i + self.eos.pressure(rho_j)) / (self.p.rho[i] * rho_j) * grad
+        if ti.static(self.conjugate_pressure):
+            acc.a -= self.p.mass[j] * (acc.p_i + self.eos.pressure(rho_j)) / (self.p.rho[i] * rho_j) * grad
+        else:
+            acc.a -= self.p.mass[j] * (acc.p_i / self.p.rho[i] ** 2 + self.eos.pressure(rho_j) / rho_j**2) * grad
         if ti.static(self.has_viscosity):
             if self.p.kind[j] == FLUID:
                 acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.p.vel[j])

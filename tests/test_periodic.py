@@ -44,10 +44,11 @@ def test_scene_pays_only_for_its_features():
 
 def test_energy_budget_closes_at_the_integrator_order(tmp_path):
     # closed periodic box (no walls, no inflow, no shifting): E_kin + E_pot + E_int - viscous work is conserved
-    # by the semi-discrete equations, so its drift falls like dt^2 (measured 3.4e-4, 8.3e-5, 2.1e-5)
+    # by the semi-discrete equations with the conjugate pressure gradient, so its drift falls like dt^2
+    # (measured 3.4e-4, 8.3e-5, 2.1e-5; the symmetric form stalls at 5e-3 at every dt)
     closure = []
     for cfl in (0.4, 0.2):
         m = run_case("taylor_green", tmp_path / f"cfl{cfl}", "params.nx=30", "time.end=0.5", "shifting.type=none",
-                     f"time.cfl={cfl}", "output.frame_interval=null").metrics
+                     "pressure_gradient=conjugate", f"time.cfl={cfl}", "output.frame_interval=null").metrics
         closure.append(m["energy_budget_closure"])
     assert closure[0] < 1e-3 and closure[1] < closure[0] / 3.0, closure
