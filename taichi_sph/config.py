@@ -450,8 +450,10 @@ def from_raw(raw: dict) -> CaseConfig:
 
 
 def load(path: str | Path, overrides: list[str] = ()) -> CaseConfig:
-    """A validated case. Errors read ``FILE:LINE: key.path: what is wrong (the value, what was expected)``."""
+    """A validated case. Errors read ``FILE:LINE: key.path: what is wrong (the value, what was expected)``.
+    A case may start from another: ``extends: other.yaml`` (relative to its folder), its own keys merged over."""
     raw, lines = _read(Path(path))
+    raw = _extend(Path(path), raw)
     for assignment in overrides:
         apply_override(raw, assignment)
     try:
@@ -459,6 +461,28 @@ def load(path: str | Path, overrides: list[str] = ()) -> CaseConfig:
     except ConfigError as err:
         line = None if any(str(err).startswith(o.split("=", 1)[0]) for o in overrides) else _line_of(str(err), lines)
         raise ConfigError(f"{path}:{line}: {err}" if line else f"{path}: {err}") from None
+
+
+def _extend(path: Path, raw: dict, depth: int = 0) -> dict:
+    base = raw.pop("extends", None)
+    if base is None:
+        return raw
+    if not isinstance(base, str) or depth > 8:
+        raise ConfigError(f"{path}: extends: expected the file name of another case, got {base!r}")
+    base_path = path.parent / base
+    parent = _extend(base_path, _read(base_path)[0], depth + 1)
+    return _merge(parent, raw)
+
+
+def _merge(base: dict, top: dict) -> dict:
+    """Keys of ``top`` over ``base``, mappings merged, except a section that names another model or type."""
+    out = dict(base)
+    for key, value in top.items():
+        old = out.get(key)
+        same_kind = isinstance(old, dict) and all(value.get(k, old.get(k)) == old.get(k) for k in ("model", "type")) \
+            if isinstance(value, dict) else False
+        out[key] = _merge(old, value) if same_kind else value
+    return out
 
 
 def to_dict(cfg: CaseConfig) -> dict:

@@ -85,3 +85,22 @@ def test_readme_key_reference_is_generated_from_the_config_types():
     assert readme == readme_with_table(readme), "run: python tools/config_reference.py --write"
     for key in ("fluid.c0", "viscosity.bulk.kappa", "viscosity (morris).nu", "output.vtk"):
         assert f"`{key}`" in readme
+
+
+def test_extends_merges_over_the_base_case():
+    cfg = config.load(CASES / "stress_dam_break_mg.yaml")
+    assert cfg.viscosity.model == "monaghan_gingold" and cfg.viscosity.params.nu == 1e-6  # replaced, not merged
+    assert cfg.geometry.tank.hi == config.load(CASES / "dam_break.yaml").geometry.tank.hi  # inherited
+    assert cfg.time.end == pytest.approx(8 / (9.81 / cfg.params["a"]) ** 0.5)  # t sqrt(g/a) = 8
+
+
+def test_wall_crossing_is_found():
+    import numpy as np
+    from taichi_sph.scene import build, crossed_wall
+    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
+    scene = build(cfg)
+    assert crossed_wall(cfg, scene.pos, scene.kind) is None
+    pos = scene.pos.copy()
+    k = int(np.argmax(scene.kind == 0))
+    pos[k, 0] = -0.8 * cfg.dx  # past the first row of the left wall
+    assert crossed_wall(cfg, pos, scene.kind) == k

@@ -33,8 +33,8 @@ def test_taylor_green_with_and_without_shifting(tmp_path):
 def test_standing_wave_mg_decays_at_the_lighthill_rate_and_morris_does_not(tmp_path):
     # MG's energy decay against 4 nu k^2: 23 % off at H/dx = 20, 6.7 % at 30, 2.1 % at 60 (tools/validate.py --full);
     # Morris misses the free-surface dissipation and decays at well under the exact rate
-    mg = run_case("standing_wave", tmp_path / "mg", "params.H_over_dx=30", QUIET).metrics
+    mg = run_case("standing_wave", tmp_path / "mg", "params.H_over_dx=30", "time.end=4.0", QUIET).metrics
     assert mg["energy_decay_relative_error"] < 0.10, mg
     morris = run_case("standing_wave", tmp_path / "morris", "params.H_over_dx=20", "viscosity.model=morris",
-                      QUIET).metrics
+                      "time.end=4.0", QUIET).metrics
     assert morris["energy_decay_measured"] < 0.75 * morris["energy_decay_expected"], morris

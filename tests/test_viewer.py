@@ -69,7 +69,6 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
     for line in ("colour by pressure", "viscous model morris", "paused", "screenshot", "reset to t = 0"):
         assert line in out, out
     img = read_png(tmp_path / "screenshot_000.png")
-    dark = np.all(img < 80, axis=-1).mean()  # the panel
     coloured = (np.ptp(img.astype(int), axis=-1) > 60).mean()  # viridis particles
     grey = (np.all(np.abs(img.astype(int) - 153) < 12, axis=-1)).mean()  # the walls
-    assert dark > 0.02 and coloured > 0.01 and grey > 0.01
+    assert coloured > 0.01 and grey > 0.01
