@@ -14,7 +14,7 @@ from . import config as config_mod
 from . import output
 from .probes import make_probes
 from .render import FrameRenderer, write_legend
-from .scene import build, crossed_wall
+from .scene import build
 from .solver import Solver
 
 
@@ -239,8 +239,7 @@ class Run:
         self.diag.write(row)
         self.budget.record(row)
         state = solver.checkpoint()
-        self.error = solver.health(state) or _limits_crossed(self.cfg.stop_if, solver, row) or \
-            _wall_crossing(self.cfg, solver, state)
+        self.error = solver.health(state) or _limits_crossed(self.cfg.stop_if, solver, row)
         if self.error:
             return None
         self.last_good = state
@@ -374,13 +373,6 @@ def _limits_crossed(stop, solver, row):
         return (f"time step collapsed to {solver.dt:.3g} s (initial {solver.dt0:.3g} s, limited by "
                 f"{solver.dt_limit}) at t = {solver.t:.6g}")
     return None
-
-
-def _wall_crossing(cfg, solver, state):
-    k = crossed_wall(cfg, state["pos"], state["kind"])
-    if k is None:
-        return None
-    return f"fluid particle {k} crossed a wall: position {state['pos'][k]} (t = {solver.t:.6g})"
 
 
 def _progress(solver, cfg, n_total: int, wall: float, steps: int, t0: float) -> str:

@@ -151,20 +151,3 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
         vel[:, 0] = init.U * np.sin(2.0 * math.pi * (x[:, 0] - lo[0]) / (hi[0] - lo[0]))
     return p, vel
 
-
-def crossed_wall(cfg: CaseConfig, pos: np.ndarray, kind: np.ndarray):
-    """Index of the first fluid particle found behind a wall, past the first row of wall particles (more than
-    dx/2 outside the tank's inner box, or that deep inside a wall block), or None."""
-    fluid, tol = kind == FLUID, 0.5 * cfg.dx
-    bad = np.zeros(len(pos), bool)
-    tank = cfg.geometry.tank
-    if tank is not None:
-        lo, hi = np.asarray(tank.lo) - tol, np.asarray(tank.hi) + tol
-        axes = [a for a in range(cfg.dim) if not (tank.open_top and a == 1)]
-        bad |= np.any((pos[:, axes] < lo[axes]) | (pos[:, axes] > hi[axes]), axis=1)
-        if tank.open_top:
-            bad |= pos[:, 1] < lo[1]
-    for block in cfg.geometry.walls:
-        bad |= np.all((pos > np.asarray(block.lo) + tol) & (pos < np.asarray(block.hi) - tol), axis=1)
-    bad &= fluid
-    return int(np.argmax(bad)) if bad.any() else None

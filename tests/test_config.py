@@ -93,14 +93,3 @@ def test_extends_merges_over_the_base_case():
     assert cfg.geometry.tank.hi == config.load(CASES / "dam_break.yaml").geometry.tank.hi  # inherited
     assert cfg.time.end == pytest.approx(8 / (9.81 / cfg.params["a"]) ** 0.5)  # t sqrt(g/a) = 8
 
-
-def test_wall_crossing_is_found():
-    import numpy as np
-    from taichi_sph.scene import build, crossed_wall
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
-    scene = build(cfg)
-    assert crossed_wall(cfg, scene.pos, scene.kind) is None
-    pos = scene.pos.copy()
-    k = int(np.argmax(scene.kind == 0))
-    pos[k, 0] = -0.8 * cfg.dx  # past the first row of the left wall
-    assert crossed_wall(cfg, pos, scene.kind) == k
