@@ -140,6 +140,7 @@ class StopConfig:
     """Blow-up detection: the run stops when one of these is crossed."""
     density_deviation: A[float, "largest allowed max abs(rho - rho0) / rho0"] = 0.2
     dt_fraction: A[float, "smallest allowed dt over the first dt"] = 1e-3
+    energy_growth: A[float, "largest allowed gain of the energy budget, in units of the energy that moved"] = 10.0
 
 
 @dataclass
@@ -588,6 +589,7 @@ def validate(cfg: CaseConfig) -> None:
     _geometry(cfg)
     _positive(cfg.stop_if.density_deviation, "stop_if.density_deviation")
     _positive(cfg.stop_if.dt_fraction, "stop_if.dt_fraction")
+    _positive(cfg.stop_if.energy_growth, "stop_if.energy_growth")
     if cfg.output.color_range is not None and len(cfg.output.color_range) != 2:
         raise ConfigError(f"output.color_range: expected [low, high], got {cfg.output.color_range}")
     try:

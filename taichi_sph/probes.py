@@ -154,7 +154,7 @@ class ChannelProbe:
         y, u, exact = self.profile
         with open(self.folder / "profile.csv", "w") as f:
             f.write("y,u,u_exact\n" + "".join(f"{a:.8g},{b:.8g},{c:.8g}\n" for a, b, c in zip(y, u, exact)))
-        return {"profile_error_final": self.errors[-1], "profile_error_max": float(np.max(self.errors[1:])),
+        return {"profile_error_final": self.errors[-1], "profile_error_max": float(np.max(self.errors[1:] or self.errors)),
                 "u_max_exact": self.u_max}
 
 

@@ -137,13 +137,26 @@ class EnergyBudget:
     def record(self, row: dict) -> None:
         self.rows.append({k: row[k] for k in ("budget", "kinetic", "potential")})
 
+    def _scale(self) -> float:
+        first = self.rows[0]
+        return max(max(r["kinetic"] for r in self.rows),
+                   max(abs(r["potential"] - first["potential"]) for r in self.rows), 1e-300)
+
+    def growth_error(self, limit: float, t: float):
+        """A message when the budget has gained more than ``limit`` times the energy that moved: energy created
+        by an instability (an unstable time step, say), which no physical term can supply."""
+        gain = (self.rows[-1]["budget"] - self.rows[0]["budget"]) / self._scale()
+        if gain > limit:
+            return (f"the energy budget grew by {gain:.3g} x the energy that moved (stop_if.energy_growth = "
+                    f"{limit:g}) at t = {t:.6g}: an instability")
+        return None
+
     def finish(self) -> dict:
         if not self.rows:
             return {}
-        first, last = self.rows[0], self.rows[-1]
-        scale = max(max(r["kinetic"] for r in self.rows), max(abs(r["potential"] - first["potential"])
-                                                               for r in self.rows), 1e-300)
-        return {"energy_budget_closure": abs(last["budget"] - first["budget"]) / scale, "energy_scale": scale}
+        scale = self._scale()
+        return {"energy_budget_closure": abs(self.rows[-1]["budget"] - self.rows[0]["budget"]) / scale,
+                "energy_scale": scale}
 
 
 class Run:
@@ -239,7 +252,8 @@ class Run:
         self.diag.write(row)
         self.budget.record(row)
         state = solver.checkpoint()
-        self.error = solver.health(state) or _limits_crossed(self.cfg.stop_if, solver, row)
+        self.error = solver.health(state) or _limits_crossed(self.cfg.stop_if, solver, row) or \
+            self.budget.growth_error(self.cfg.stop_if.energy_growth, solver.t)
         if self.error:
             return None
         self.last_good = state

@@ -38,3 +38,12 @@ def test_standing_wave_mg_decays_at_the_lighthill_rate_and_morris_does_not(tmp_p
     morris = run_case("standing_wave", tmp_path / "morris", "params.H_over_dx=20", "viscosity.model=morris",
                       "time.end=4.0", QUIET).metrics
     assert morris["energy_decay_measured"] < 0.75 * morris["energy_decay_expected"], morris
+
+
+def test_unstable_time_step_is_stopped_not_reported(tmp_path):
+    # Poiseuille at Re = 0.01 with 4x the viscous dt limit: the profile would be 9.5 % off with the energy budget
+    # gaining 1e6 x the energy that moved; the energy-growth check stops the run instead (2x stays at 0.41 %)
+    from taichi_sph.runner import SimulationError
+    with pytest.raises(SimulationError, match="energy budget grew"):
+        run_case("stress_poiseuille_re001", tmp_path, "time.viscous_factor=0.5", QUIET)
+    assert (tmp_path / "stress_poiseuille_re001" / "snapshots" / "last_good.npz").is_file()
