@@ -65,10 +65,6 @@ class SmoothingKernel:
         return self.norm * f / self.h**2
 
     @ti.func
-    def dW(self, r):
-        return -r * self.F(r)
-
-    @ti.func
     def grad(self, dr, r):
         """grad_a W_ab for dr = r_a - r_b."""
         return -dr * self.F(r)

@@ -33,7 +33,7 @@ from .diffusion import DensityDiffusion
 from .eos import StateEquation
 from .kernels import SmoothingKernel
 from .neighbors import CellGrid
-from .particles import FLUID, WALL, Particles
+from .particles import FLUID, Particles
 from .shifting import Shifting
 from .viscosity import REGISTRY, Context
 from .viscosity import bulk as bulk_term
@@ -362,14 +362,3 @@ class Solver:
             k = int(np.argmax(out))
             return f"particle {k} left the domain [{lo}, {hi}] at position {state['pos'][k]} (t = {self.t:.6g})"
         return None
-
-    def kinds(self) -> np.ndarray:
-        return self.p.kind.to_numpy()
-
-    @property
-    def n_fluid(self) -> int:
-        return int(np.sum(self.kinds() == FLUID))
-
-    @property
-    def n_wall(self) -> int:
-        return int(np.sum(self.kinds() == WALL))
