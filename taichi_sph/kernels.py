@@ -1,4 +1,4 @@
-"""Smoothing kernels W(r, h), dW/dr and F(r) = -(1/r) dW/dr, as Taichi functions.
+"""Smoothing kernels W(r, h) and F(r) = -(1/r) dW/dr (so grad W = -r F), as Taichi functions.
 
 ``grad_a W_ab = -r_ab F(r_ab)`` (PHYSICS.md). Support radius ``R = q_max h``. Normalisation constants:
 - Wendland C2 (Wendland 1995; Dehnen & Aly 2012 form), q_max = 2:
