@@ -14,7 +14,7 @@ geometry:
     - {lo: [0.0, 0.0, 0.0], hi: [a, 2 * a, a]}
   tank: {lo: [0.0, 0.0, 0.0], hi: [4 * a, 3 * a, a]}
 initial: {type: hydrostatic}
-walls: {slip: no_slip}
+walls: {slip: no_slip, repulsion: 0.05}   # repulsion: thin films and jets at p ~ 0 stay off the walls
 density_diffusion: {type: antuono, delta: 0.1}
 viscosity: {model: artificial, alpha: 0.02}
 reference: {U: sqrt(2 * 9.81 * 2 * a), L: a}

@@ -90,6 +90,7 @@ class InitialConfig:
 @dataclass
 class WallsConfig:
     slip: A[Literal["no_slip", "free_slip"], "wall condition of the viscous term (Adami et al. 2012)"] = "no_slip"
+    repulsion: A[float, "strength K / c0^2 of the short-range wall repulsion phi = K (1 - r / dx)^2 (0: off)"] = 0.0
 
 
 @dataclass
@@ -141,6 +142,8 @@ class StopConfig:
     density_deviation: A[float, "largest allowed max abs(rho - rho0) / rho0"] = 0.2
     dt_fraction: A[float, "smallest allowed dt over the first dt"] = 1e-3
     energy_growth: A[float, "largest allowed gain of the energy budget, in units of the energy that moved"] = 10.0
+    wall_penetration: A[float, "deepest a fluid particle may sit inside wall material (in dx) before it counts "
+                               "as crossing the wall"] = 0.5
 
 
 @dataclass
@@ -590,6 +593,9 @@ def validate(cfg: CaseConfig) -> None:
     _positive(cfg.stop_if.density_deviation, "stop_if.density_deviation")
     _positive(cfg.stop_if.dt_fraction, "stop_if.dt_fraction")
     _positive(cfg.stop_if.energy_growth, "stop_if.energy_growth")
+    _positive(cfg.stop_if.wall_penetration, "stop_if.wall_penetration")
+    if cfg.walls.repulsion < 0:
+        raise ConfigError(f"walls.repulsion: expected a number >= 0, got {cfg.walls.repulsion}")
     if cfg.output.color_range is not None and len(cfg.output.color_range) != 2:
         raise ConfigError(f"output.color_range: expected [low, high], got {cfg.output.color_range}")
     try:

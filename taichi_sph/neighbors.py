@@ -129,21 +129,39 @@ class CellGrid:
     # ------------------------------------------------------------ pair loop
     @ti.func
     def for_each_neighbor(self, i, pos: ti.template(), body: ti.template(), acc: ti.template()):
-        """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell)."""
+        """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell).
+
+        Cells are numbered x fastest, so on a non-periodic x axis the three cells of a row are one contiguous
+        range of particles: 3^(n-1) ranges per particle. The loops are runtime loops (not unrolled): one copy of
+        the pair body per kernel keeps the compile time small.
+        """
         xi = pos[i]
         ci = self.cell_coord(xi)
-        for off in ti.static(ti.grouped(ti.ndrange(*([(-1, 2)] * self.dim)))):
-            cj = ci + off
+        for row in ti.grouped(ti.ndrange(*([(-1, 2)] * (self.dim - 1)))):
+            c = ci
             inside = True
-            for d in ti.static(range(self.dim)):
+            for d in ti.static(range(1, self.dim)):
+                c[d] = ci[d] + row[d - 1]
                 if ti.static(self.periodic[d]):
-                    cj[d] = (cj[d] + self.ncell[d]) % self.ncell[d]
-                elif cj[d] < 0 or cj[d] >= self.ncell[d]:
+                    c[d] = (c[d] + self.ncell[d]) % self.ncell[d]
+                elif c[d] < 0 or c[d] >= self.ncell[d]:
                     inside = False
             if inside:
-                c = self.cell_index(cj)
-                for j in range(self.cell_start[c], self.cell_start[c + 1]):
-                    dr = self.separation(xi, pos[j])
-                    r2 = dr.norm_sqr()
-                    if r2 < self.support**2 and j != i:
-                        body(i, j, dr, ti.sqrt(r2), acc)
+                if ti.static(self.periodic[0]):
+                    for off in range(-1, 2):
+                        c[0] = (ci[0] + off + self.ncell[0]) % self.ncell[0]
+                        k = self.cell_index(c)
+                        self._scan(i, xi, pos, self.cell_start[k], self.cell_start[k + 1], body, acc)
+                else:
+                    c[0] = ti.max(ci[0] - 1, 0)
+                    first = self.cell_start[self.cell_index(c)]
+                    c[0] = ti.min(ci[0] + 1, self.ncell[0] - 1)
+                    self._scan(i, xi, pos, first, self.cell_start[self.cell_index(c) + 1], body, acc)
+
+    @ti.func
+    def _scan(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
+        for j in range(first, last):
+            dr = self.separation(xi, pos[j])
+            r2 = dr.norm_sqr()
+            if r2 < self.support**2 and j != i:
+                body(i, j, dr, ti.sqrt(r2), acc)

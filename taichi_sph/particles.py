@@ -33,10 +33,12 @@ class Particles:
         for k in f:
             f[k] = tmp[k]
 
-    def reorder(self, order) -> None:
-        """Permute the state so that new index k holds old particle order[k]."""
+    def reorder(self, order, carried=()) -> None:
+        """Permute the state, and the per-particle vector fields ``carried`` (values kept across the sort), so
+        that new index k holds old particle order[k]."""
         for f, tmp in ((self.pos, self._tmp_vec), (self.vel, self._tmp_vec), (self.rho, self._tmp_scalar),
-                       (self.mass, self._tmp_scalar), (self.kind, self._tmp_kind)):
+                       (self.mass, self._tmp_scalar), (self.kind, self._tmp_kind)) + \
+                tuple((f, self._tmp_vec) for f in carried):
             self._gather(f, tmp, order)
 
     @property

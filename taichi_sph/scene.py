@@ -11,13 +11,22 @@ k = 2 pi / domain length, rho = rho0: a standing acoustic wave).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .config import CaseConfig
 from .kernels import Q_MAX
 from .particles import FLUID, WALL
+
+
+@dataclass
+class Solid:
+    """Wall material: the box [lo, hi], less the box [hollow_lo, hollow_hi] where given (a tank's inside)."""
+    lo: tuple
+    hi: tuple
+    hollow_lo: tuple = None
+    hollow_hi: tuple = None
 
 
 @dataclass
@@ -30,6 +39,7 @@ class Scene:
     lo: np.ndarray  # neighbour-grid domain
     hi: np.ndarray
     periodic: tuple
+    solids: list = field(default_factory=list)  # Solid boxes of the walls (for the wall-crossing check)
 
     @property
     def n_fluid(self) -> int:
@@ -55,15 +65,19 @@ def wall_layers(cfg: CaseConfig) -> int:
     return tank.layers if tank.layers is not None else int(math.ceil(Q_MAX[cfg.kernel.type] * cfg.h / cfg.dx - 1e-9))
 
 
-def tank_walls(cfg: CaseConfig) -> np.ndarray:
-    tank, dx = cfg.geometry.tank, cfg.dx
-    pad = wall_layers(cfg) * dx
+def tank_solid(cfg: CaseConfig) -> Solid:
+    tank = cfg.geometry.tank
+    pad = wall_layers(cfg) * cfg.dx
     lo = np.asarray(tank.lo) - pad
     hi = np.asarray(tank.hi) + pad
     if tank.open_top:
         hi[1] = tank.hi[1]
-    pts = lattice(lo, hi, dx)
-    inside = np.all((pts > np.asarray(tank.lo)) & (pts < np.asarray(tank.hi)), axis=1)
+    return Solid(tuple(lo), tuple(hi), tuple(tank.lo), tuple(tank.hi))
+
+
+def tank_walls(cfg: CaseConfig, solid: Solid) -> np.ndarray:
+    pts = lattice(solid.lo, solid.hi, cfg.dx)
+    inside = np.all((pts > np.asarray(solid.hollow_lo)) & (pts < np.asarray(solid.hollow_hi)), axis=1)
     return pts[~inside]
 
 
@@ -94,9 +108,11 @@ def build(cfg: CaseConfig) -> Scene:
     blocks = [fluid_points(b, dx) for b in cfg.geometry.fluid]
     fluid = np.concatenate(blocks)
     tops = np.concatenate([surface(b, p) for p, b in zip(blocks, cfg.geometry.fluid)])
-    walls = [tank_walls(cfg)] if cfg.geometry.tank is not None else []
+    solids = [tank_solid(cfg)] if cfg.geometry.tank is not None else []
+    walls = [tank_walls(cfg, solids[0])] if solids else []
     wall_vel = [np.zeros_like(walls[0])] if walls else []
     for block in cfg.geometry.walls:
+        solids.append(Solid(tuple(block.lo), tuple(block.hi)))
         pts = lattice(block.lo, block.hi, dx)
         walls.append(pts)
         wall_vel.append(np.tile(np.asarray(block.velocity or [0.0] * n, float), (len(pts), 1)))
@@ -110,7 +126,8 @@ def build(cfg: CaseConfig) -> Scene:
     rho = np.concatenate([rho_f, np.full(len(walls), rho0)])
     vel = np.concatenate([vel, wall_vel])
     kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.int8)
-    return Scene(pos=pos, vel=vel, rho=rho, mass=rho * dx**n, kind=kind, lo=lo, hi=hi, periodic=periodic)
+    return Scene(pos=pos, vel=vel, rho=rho, mass=rho * dx**n, kind=kind, lo=lo, hi=hi, periodic=periodic,
+                 solids=solids)
 
 
 def _domain(cfg: CaseConfig, pts: np.ndarray):

@@ -37,14 +37,14 @@ from .particles import FLUID, Particles
 from .shifting import Shifting
 from .viscosity import REGISTRY, Context
 from .viscosity import bulk as bulk_term
-from .walls import AdamiWalls
+from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
 
 @ti.data_oriented
 class Solver:
     def __init__(self, cfg, scene):
         dtype = ti.f64 if cfg.precision == "f64" else ti.f32
-        self.dim, self.h, self.c0 = cfg.dim, cfg.h, cfg.fluid.c0
+        self.dim, self.h, self.c0, self.dx = cfg.dim, cfg.h, cfg.fluid.c0, cfg.dx
         self.time_cfg = cfg.time
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
@@ -57,6 +57,10 @@ class Solver:
         self.gravity = BodyForce(g) if g is not None and any(g) else None
         self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
                                 cfg.walls.slip == "no_slip") if scene.n_wall else None
+        self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx) \
+            if self.walls is not None and cfg.walls.repulsion > 0 else None
+        self.crossing = WallCrossing(self.p, scene.solids, scene.periodic, cfg.stop_if.wall_penetration * cfg.dx) \
+            if scene.solids else None
         dd = cfg.density_diffusion
         self.diffusion = DensityDiffusion(dd.type, dd.delta, cfg.h, cfg.fluid.c0, self.p, self.grid,
                                           self.kernel) if dd.type != "none" else None
@@ -76,6 +80,8 @@ class Solver:
         self.has_gravity = self.gravity is not None
         self.conjugate_pressure = cfg.pressure_gradient == "conjugate"
         self.has_diffusion = self.diffusion is not None
+        self.check_crossing = self.crossing is not None
+        self.has_repulsion = self.repulsion is not None
         self.has_viscosity = self.viscosity is not None
         self.has_bulk = self.bulk is not None
         self.wall_friction = self.walls is not None and self.walls.no_slip
@@ -91,8 +97,10 @@ class Solver:
         self.fused_gradient = self.diffusion is not None and self.diffusion.renormalised
         extra = dict(L=ti.types.matrix(cfg.dim, cfg.dim, dtype), g=ti.types.vector(cfg.dim, dtype)) \
             if self.fused_gradient else {}
+        if self.has_repulsion:
+            extra["phi"] = dtype
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
-                                     p_i=dtype, **extra)
+                                     p_i=dtype, rho_i=dtype, **extra)
         self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
         self.dt0 = None
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
@@ -114,10 +122,15 @@ class Solver:
             self.diffusion.gradient_terms(i, j, dr, r, acc)
         grad = self.kernel.grad(dr, r)
         rho_j = self.p.rho[j]
+        pair = 0.0 * rho_j
         if ti.static(self.conjugate_pressure):
-            acc.a -= self.p.mass[j] * (acc.p_i + self.eos.pressure(rho_j)) / (self.p.rho[i] * rho_j) * grad
+            pair = (acc.p_i + self.eos.pressure(rho_j)) / (acc.rho_i * rho_j)
         else:
-            acc.a -= self.p.mass[j] * (acc.p_i / self.p.rho[i] ** 2 + self.eos.pressure(rho_j) / rho_j**2) * grad
+            pair = acc.p_i / acc.rho_i**2 + self.eos.pressure(rho_j) / rho_j**2
+        if ti.static(self.has_repulsion):
+            if self.p.kind[j] != FLUID:
+                self.repulsion.pair(dr, r, acc)
+        acc.a -= self.p.mass[j] * pair * grad
         if ti.static(self.has_viscosity):
             if self.p.kind[j] == FLUID:
                 acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.p.vel[j])
@@ -147,11 +160,13 @@ class Solver:
     @ti.kernel
     def _force_pass(self):
         self.power[None] = 0.0
+        if ti.static(self.has_repulsion):
+            self.repulsion.energy[None] = 0.0
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 rho_i = self.p.rho[i]
                 zero = self.p.pos[i] * 0.0
-                acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i))  # L, g start at 0
+                acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), rho_i=rho_i)  # L, g start at 0
                 self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
                 if ti.static(self.fused_gradient):
                     self.diffusion.store_gradient(i, acc)
@@ -161,6 +176,9 @@ class Solver:
                 self.p.acc[i] = a
                 if ti.static(self.has_viscosity):
                     self.power[None] += ti.cast(self.p.mass[i] * self.p.vel[i].dot(acc.visc), ti.f64)
+                if ti.static(self.has_repulsion):
+                    if acc.phi > 0.0:
+                        self.repulsion.energy[None] += ti.cast(self.p.mass[i] * acc.phi, ti.f64)
 
     # ------------------------------------------------------------ integrator
     @ti.kernel
@@ -176,6 +194,8 @@ class Solver:
             if self.p.kind[i] == FLUID:
                 self.p.rho[i] += 0.5 * dt * self.p.drho[i]
                 self.p.pos[i] = self.grid.wrap(self.p.pos[i] + dt * self.p.vel[i])
+                if ti.static(self.check_crossing):
+                    self.crossing.check(self.p.pos[i])
 
     @ti.kernel
     def _kick_density(self, dt: float):
@@ -190,7 +210,8 @@ class Solver:
 
     def _sort(self):
         self.grid.build(self.p.pos)
-        self.p.reorder(self.grid.order)
+        # the renormalised density gradient of the last force pass is read by the density pass after the sort
+        self.p.reorder(self.grid.order, (self.diffusion.grad_rho,) if self.fused_gradient else ())
 
     def _forces(self):
         if self.walls is not None:
@@ -316,11 +337,12 @@ class Solver:
     def diagnostics(self) -> dict:
         self._reduce()
         kin, pot, internal, vmax, drho = (float(x) for x in self.sums.to_numpy())
+        wall = float(self.repulsion.energy[None]) if self.repulsion is not None else 0.0
         return {"t": self.t, "step": self.steps, "dt": self.dt, "dt_limit": self.dt_limit,
-                "kinetic": kin, "potential": pot, "internal": internal,
+                "kinetic": kin, "potential": pot, "internal": internal, "wall_energy": wall,
                 "dissipation_power": float(self.power[None]), "dissipated": float(self.dissipated[None]),
                 "diffused": float(self.diffused[None]),
-                "budget": kin + pot + internal - float(self.dissipated[None]) - float(self.diffused[None]),
+                "budget": kin + pot + internal + wall - float(self.dissipated[None]) - float(self.diffused[None]),
                 "max_speed": vmax, "max_density_deviation": drho}
 
     def checkpoint(self) -> dict:
@@ -355,6 +377,13 @@ class Solver:
             if bad.any():
                 k = int(np.argmax(bad))
                 return f"{name} of particle {k} is not finite ({state[name][k]}) at t = {self.t:.6g}"
+        crossed = self.crossing.crossed() if self.crossing is not None else None
+        if crossed is not None:
+            k, deepest = crossed
+            where = f"particle {k} is inside at {state['pos'][k]}" if k >= 0 else "it has left the wall again"
+            return (f"a fluid particle crossed a wall: it went {deepest / self.dx:.3g} dx into wall material "
+                    f"(stop_if.wall_penetration = {self.crossing.tolerance / self.dx:g} dx); {where} "
+                    f"(t = {self.t:.6g})")
         if self.grid.escaped[None] >= 0:
             lo, hi = self.domain
             closed = ~np.asarray(self.grid.periodic)

@@ -54,3 +54,90 @@ class AdamiWalls:
     def viscous_velocity(self, j):
         """Velocity of wall particle j seen by the viscous term (no-slip only)."""
         return self.v_dummy[j]
+
+
+@ti.data_oriented
+class WallRepulsion:
+    """Short-range repulsion of fluid particles by wall particles, for where pressure cannot hold fluid off a wall
+    (thin jets and films at p ~ 0). Pair potential per unit mass of the fluid particle (Monaghan 1994's repulsive
+    boundary force in a soft, compact form):
+        phi(r) = K (1 - r / r0)^2 for r < r0 = dx, else 0;   K = strength c0^2,
+        a_f = sum_w 2 K / r0 (1 - r / r0) r_fw / r.
+    Fluid at rest sits dx from the nearest wall particles (dx/2 from the surface), where phi = 0. The force is
+    conservative for fixed wall particles: E_wall = sum_f m_f sum_w phi(r_fw) enters the energy budget.
+    Stiffness 2 K / r0^2: omega dt = 2 C_cfl sqrt(2 strength) (h = 2 dx), far below 2 for strength < 1.
+    """
+
+    def __init__(self, strength: float, c0: float, dx: float):
+        self.K, self.r0 = strength * c0**2, dx
+        self.energy = ti.field(ti.f64, ())  # E_wall at the last force pass
+
+    @ti.func
+    def pair(self, dr, r, acc: ti.template()):
+        if r < self.r0:
+            gap = 1.0 - r / self.r0
+            acc.a += 2.0 * self.K / self.r0 * gap * dr / r
+            acc.phi += self.K * gap**2
+
+
+@ti.data_oriented
+class WallCrossing:
+    """Finds fluid particles inside wall material deeper than ``tolerance``.
+
+    depth(x) = distance from x to the nearest surface of a solid (its box faces, and the hollow of a tank), taken
+    per axis; faces on periodic axes do not count. Checked after every drift: a particle moves less than a wall's
+    thickness in one step, so none can pass through unseen.
+    """
+
+    def __init__(self, particles, solids, periodic, tolerance: float):
+        self.p = particles
+        self.lo = tuple(tuple(map(float, s.lo)) for s in solids)
+        self.hi = tuple(tuple(map(float, s.hi)) for s in solids)
+        self.hollow = tuple(s.hollow_lo is not None for s in solids)
+        self.hollow_lo = tuple(tuple(map(float, s.hollow_lo)) if s.hollow_lo else () for s in solids)
+        self.hollow_hi = tuple(tuple(map(float, s.hollow_hi)) if s.hollow_hi else () for s in solids)
+        self.periodic = tuple(periodic)
+        self.tolerance = tolerance
+        self.deepest = ti.field(particles.dtype, ())  # deepest penetration beyond the tolerance seen, or -1
+        self.deepest[None] = -1.0
+        self.found = ti.field(ti.i32, ())
+
+    @ti.func
+    def depth(self, x):
+        deepest = -1.0
+        for k in ti.static(range(len(self.lo))):
+            lo, hi = ti.static(self.lo[k], self.hi[k])
+            inside = True
+            d = 1e30
+            for a in ti.static(range(len(lo))):
+                inside = inside and x[a] >= lo[a] and x[a] <= hi[a]
+                if ti.static(not self.periodic[a]):
+                    d = ti.min(d, x[a] - lo[a], hi[a] - x[a])
+            if ti.static(self.hollow[k]):
+                out = 0.0
+                for a in ti.static(range(len(lo))):
+                    out = ti.max(out, self.hollow_lo[k][a] - x[a], x[a] - self.hollow_hi[k][a])
+                d = ti.min(d, out)
+            if inside:
+                deepest = ti.max(deepest, d)
+        return deepest
+
+    @ti.func
+    def check(self, x):
+        d = self.depth(x)
+        if d > self.tolerance:
+            ti.atomic_max(self.deepest[None], d)
+
+    @ti.kernel
+    def _locate(self):
+        self.found[None] = -1
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID and self.depth(self.p.pos[i]) > self.tolerance:
+                ti.atomic_max(self.found[None], i)
+
+    def crossed(self):
+        """None, or (particle inside a wall now or -1 when it has left again, deepest penetration seen)."""
+        if self.deepest[None] < 0.0:
+            return None
+        self._locate()
+        return int(self.found[None]), float(self.deepest[None])

@@ -90,6 +90,8 @@ def test_readme_key_reference_is_generated_from_the_config_types():
 def test_extends_merges_over_the_base_case():
     cfg = config.load(CASES / "stress_dam_break_mg.yaml")
     assert cfg.viscosity.model == "monaghan_gingold" and cfg.viscosity.params.nu == 1e-6  # replaced, not merged
-    assert cfg.geometry.tank.hi == config.load(CASES / "dam_break.yaml").geometry.tank.hi  # inherited
+    base = config.load(CASES / "stress_dam_break_alpha.yaml")
+    assert cfg.geometry.tank.hi == base.geometry.tank.hi and not cfg.geometry.tank.open_top  # merged key by key
+    assert cfg.kernel == config.load(CASES / "dam_break.yaml").kernel  # inherited through two levels
     assert cfg.time.end == pytest.approx(8 / (9.81 / cfg.params["a"]) ** 0.5)  # t sqrt(g/a) = 8
 

@@ -54,10 +54,8 @@ def test_sigint_stops_with_a_snapshot_and_says_how_to_resume(tmp_path):
     snap = np.load(out / "snapshots" / "interrupted.npz")
     assert 0 < float(snap["t"]) < 0.3
     assert read_csv(out / "diagnostics.csv")["t"].max() <= float(snap["t"])
-    start = time.perf_counter()
     res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out), "--set", "time.end=0.1"],
                          capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert res.returncode == 0, res.stderr
     assert "resumed from interrupted.npz" in res.stdout
     assert float(np.load(out / "snapshots" / "final.npz")["t"]) >= 0.1 or float(snap["t"]) >= 0.1
-    assert time.perf_counter() - start > 0  # (no wall-time assertion: it only has to finish)

@@ -47,3 +47,13 @@ def test_unstable_time_step_is_stopped_not_reported(tmp_path):
     with pytest.raises(SimulationError, match="energy budget grew"):
         run_case("stress_poiseuille_re001", tmp_path, "time.viscous_factor=0.5", QUIET)
     assert (tmp_path / "stress_poiseuille_re001" / "snapshots" / "last_good.npz").is_file()
+
+
+def test_mach_half_acoustic_box_is_stable_and_its_budget_closes(tmp_path):
+    # shocks resolved by the bulk term (cell Reynolds number 1); closure measured 6.9e-4 (cfl 0.25), 5.5e-4 (0.125)
+    result = run_case("stress_acoustic_mach05", tmp_path, QUIET)
+    m = result.metrics
+    assert m["status"] == "ok" and m["t_end"] >= 2.0, m
+    assert m["energy_budget_closure"] < 2e-3, m
+    from taichi_sph.output import read_csv
+    assert read_csv(result.folder / "diagnostics.csv")["max_density_deviation"].max() > 0.5  # strongly compressible

@@ -1,0 +1,55 @@
+"""Walls hold the fluid: a particle inside wall material stops the run; the short-range wall repulsion keeps a
+free-surface flow off the walls and its energy in the budget."""
+import numpy as np
+import pytest
+
+from taichi_sph import config
+from taichi_sph.output import read_csv
+from taichi_sph.particles import FLUID
+from taichi_sph.runner import SimulationError, make_solver
+
+from conftest import CASES
+from helpers import run_case
+
+
+def test_depth_inside_wall_material():
+    cfg = config.load(CASES / "hydrostatic_tank.yaml", ["params.H_over_dx=10"])
+    _, solver = make_solver(cfg)
+    H, dx = cfg.params["H"], cfg.dx
+    pad = 4 * dx  # Wendland C2 at h = 2 dx: four wall rows
+    state = solver.p.state()
+    fluid = np.flatnonzero(state["kind"] == FLUID)
+    probe = fluid[0]
+
+    def crossed_at(x):
+        pos = state["pos"].copy()
+        pos[probe] = x
+        solver.p.pos.from_numpy(pos)
+        solver.crossing.deepest[None] = -1.0
+        solver._drift(0.0)  # the check runs after every drift; dt = 0 moves nothing
+        found = solver.crossing.crossed()
+        return None if found is None else found[1] / dx
+
+    assert crossed_at([0.5 * dx, 0.5 * H]) is None                      # fluid side of the left wall
+    assert crossed_at([-0.4 * dx, 0.5 * H]) is None                     # within the tolerance (0.5 dx)
+    assert crossed_at([-1.2 * dx, 0.5 * H]) == pytest.approx(1.2, abs=1e-4)   # in the left wall
+    assert crossed_at([2 * H + 2 * dx, 0.5 * H]) == pytest.approx(2.0, abs=1e-4)  # mid right wall
+    assert crossed_at([2 * H + pad - 0.3 * dx, 0.5 * H]) is None        # running down its outer face
+    assert crossed_at([2 * H + 2 * dx, H + 0.2 * dx]) is None           # over the top of the open tank
+    assert crossed_at([2 * H + 2 * dx, H - 0.8 * dx]) == pytest.approx(0.8, abs=1e-4)  # landed on its top
+
+
+@pytest.mark.parametrize("repulsion", [0.0, 0.05])
+def test_dam_break_stays_out_of_the_walls_only_with_the_repulsion(tmp_path, repulsion):
+    args = ["params.a_over_dx=12", "time.end=1.0", f"walls.repulsion={repulsion}",
+            "output.frame_interval=null", "output.snapshot_interval=null"]
+    if repulsion:  # t sqrt(g / a) = 8.2: impact, run-up, back-wave and re-entry
+        result = run_case("dam_break", tmp_path, *args)
+        assert result.metrics["status"] == "ok" and result.metrics["t_end"] >= 1.0
+        wall = read_csv(result.folder / "diagnostics.csv")["wall_energy"]
+        assert wall.max() > 0.0  # it acted, and its energy is in the budget
+        assert result.metrics["energy_budget_closure"] < 0.05, result.metrics  # measured 3.8 %
+    else:  # at p ~ 0 (thin films on the side walls) nothing holds fluid particles out of the wall
+        with pytest.raises(SimulationError, match="crossed a wall"):
+            run_case("dam_break", tmp_path, *args)
+        assert (tmp_path / "dam_break" / "snapshots" / "last_good.npz").is_file()
