@@ -24,12 +24,27 @@ class DensityDiffusion:
         self.grad_rho = ti.Vector.field(dim, dtype, particles.n) if self.renormalised else None
         self.Sums = ti.types.struct(L=ti.types.matrix(dim, dim, dtype), g=ti.types.vector(dim, dtype))
 
+    def accumulator(self) -> dict:
+        """Members of the continuity pass's accumulator: D (the pair sum) and m = sum_j r_ij F V_j (Antuono: the
+        <grad rho>_i^L part factors out of the sum, D_i = coef (D + <grad rho>_i^L . m))."""
+        return dict(D=self.p.dtype, **({"m": ti.types.vector(self.p.dim, self.p.dtype)} if self.renormalised else {}))
+
     @ti.func
-    def pair(self, i, j, dr, r):
+    def pair(self, i, j, dr, r, acc: ti.template()):
+        vf = self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
         psi = 2.0 * (self.p.rho[j] - self.p.rho[i])
         if ti.static(self.renormalised):
-            psi += (self.grad_rho[i] + self.grad_rho[j]).dot(dr)
-        return self.coef * psi * self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
+            psi += self.grad_rho[j].dot(dr)
+            acc.m += dr * vf
+        acc.D += psi * vf
+
+    @ti.func
+    def total(self, i, acc: ti.template()):
+        """D_i from the accumulated pair sums."""
+        d = acc.D
+        if ti.static(self.renormalised):
+            d += self.grad_rho[i].dot(acc.m)
+        return self.coef * d
 
     @ti.func
     def gradient_terms(self, i, j, dr, r, acc: ti.template()):

@@ -86,6 +86,8 @@ class Solver:
         self.has_bulk = self.bulk is not None
         self.wall_friction = self.walls is not None and self.walls.no_slip
 
+        self.block = 1 if cfg.arch == "gpu" else 64
+        self.n_blocks = (n + self.block - 1) // self.block
         self.extremes = ti.field(dtype, 2)  # max |v|, max |a| over fluid
         self.power = ti.field(ti.f64, ())  # viscous dissipation power sum_a m_a v_a . a_visc_a
         self.dissipated = ti.field(ti.f64, ())  # its time integral
@@ -99,6 +101,7 @@ class Solver:
             if self.fused_gradient else {}
         if self.has_repulsion:
             extra["phi"] = dtype
+        self.Continuity = ti.types.struct(s=dtype, **(self.diffusion.accumulator() if self.has_diffusion else {}))
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
                                      p_i=dtype, rho_i=dtype, **extra)
         self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
@@ -109,12 +112,12 @@ class Solver:
     # ------------------------------------------------------------ pair terms
     @ti.func
     def _continuity(self, i, j, dr, r, acc: ti.template()):
-        # acc[0]: s_i = sum_j V_j v_ij . grad_i W_ij (a wall contributes its prescribed velocity, stored in vel);
-        # acc[1]: delta-SPH diffusion
-        acc[0] += self.p.mass[j] / self.p.rho[j] * (self.p.vel[i] - self.p.vel[j]).dot(self.kernel.grad(dr, r))
+        # acc.s: s_i = sum_j V_j v_ij . grad_i W_ij (a wall contributes its prescribed velocity, stored in vel);
+        # acc.D (and acc.m): delta-SPH diffusion
+        acc.s += self.p.mass[j] / self.p.rho[j] * (self.p.vel[i] - self.p.vel[j]).dot(self.kernel.grad(dr, r))
         if ti.static(self.has_diffusion):
             if self.p.kind[j] == FLUID:
-                acc[1] += self.diffusion.pair(i, j, dr, r)
+                self.diffusion.pair(i, j, dr, r, acc)
 
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
@@ -142,43 +145,65 @@ class Solver:
                     acc.visc += self.bulk.pair(i, j, dr, r, self.bulk.s[i])
 
     # ------------------------------------------------------------ passes
+    # Each pass walks particles in blocks of ``block`` (CPU: 64; GPU: 1) and adds its energy sums once per block:
+    # one global atomic per particle costs as much as a neighbour pass's arithmetic on the CPU.
     @ti.kernel
     def _density_pass(self):
         self.diffusion_power[None] = 0.0
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                acc = ti.Vector([0.0, 0.0], self.p.dtype)
-                self.grid.for_each_neighbor(i, self.p.pos, self._continuity, acc)
-                self.p.drho[i] = self.p.rho[i] * acc[0] + acc[1]
-                if ti.static(self.has_diffusion):
-                    rho_i = self.p.rho[i]
-                    self.diffusion_power[None] += ti.cast(
-                        self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * acc[1], ti.f64)
-                if ti.static(self.has_bulk):
-                    self.bulk.s[i] = acc[0]
+        for b in range(self.n_blocks):
+            power = ti.cast(0.0, ti.f64)
+            for i in range(b * self.block, ti.min((b + 1) * self.block, self.p.n)):
+                if self.p.kind[i] == FLUID:
+                    power += self._density_rate(i)
+            if ti.static(self.has_diffusion):
+                self.diffusion_power[None] += power
+
+    @ti.func
+    def _density_rate(self, i):
+        """drho_i (and the bulk term's s_i); returns m_i p_i / rho_i^2 D_i, the power of delta-SPH."""
+        acc = self.Continuity(s=0.0)  # every member starts at 0
+        self.grid.for_each_neighbor(i, self.p.pos, self._continuity, acc)
+        rho_i = self.p.rho[i]
+        diffusion = 0.0 * rho_i
+        if ti.static(self.has_diffusion):
+            diffusion = self.diffusion.total(i, acc)
+        self.p.drho[i] = rho_i * acc.s + diffusion
+        if ti.static(self.has_bulk):
+            self.bulk.s[i] = acc.s
+        return ti.cast(self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * diffusion, ti.f64)
 
     @ti.kernel
     def _force_pass(self):
         self.power[None] = 0.0
         if ti.static(self.has_repulsion):
             self.repulsion.energy[None] = 0.0
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                rho_i = self.p.rho[i]
-                zero = self.p.pos[i] * 0.0
-                acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), rho_i=rho_i)  # L, g start at 0
-                self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
-                if ti.static(self.fused_gradient):
-                    self.diffusion.store_gradient(i, acc)
-                a = acc.a + acc.visc
-                if ti.static(self.has_gravity):
-                    a += self.gravity.value()
-                self.p.acc[i] = a
-                if ti.static(self.has_viscosity):
-                    self.power[None] += ti.cast(self.p.mass[i] * self.p.vel[i].dot(acc.visc), ti.f64)
-                if ti.static(self.has_repulsion):
-                    if acc.phi > 0.0:
-                        self.repulsion.energy[None] += ti.cast(self.p.mass[i] * acc.phi, ti.f64)
+        for b in range(self.n_blocks):
+            sums = ti.Vector([0.0, 0.0], ti.f64)  # viscous power, wall energy
+            for i in range(b * self.block, ti.min((b + 1) * self.block, self.p.n)):
+                if self.p.kind[i] == FLUID:
+                    sums += self._acceleration(i)
+            if ti.static(self.has_viscosity):
+                self.power[None] += sums[0]
+            if ti.static(self.has_repulsion):
+                self.repulsion.energy[None] += sums[1]
+
+    @ti.func
+    def _acceleration(self, i):
+        """acc_i; returns (m_i v_i . a_visc_i, m_i phi_i): its viscous power and wall-repulsion energy."""
+        rho_i = self.p.rho[i]
+        zero = self.p.pos[i] * 0.0
+        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), rho_i=rho_i)  # L, g, phi start at 0
+        self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
+        if ti.static(self.fused_gradient):
+            self.diffusion.store_gradient(i, acc)
+        a = acc.a + acc.visc
+        if ti.static(self.has_gravity):
+            a += self.gravity.value()
+        self.p.acc[i] = a
+        out = ti.Vector([self.p.mass[i] * self.p.vel[i].dot(acc.visc), 0.0], ti.f64)
+        if ti.static(self.has_repulsion):
+            out[1] = self.p.mass[i] * acc.phi
+        return out
 
     # ------------------------------------------------------------ integrator
     @ti.kernel
@@ -267,10 +292,14 @@ class Solver:
     def _extremes(self):
         self.extremes[0] = 0.0
         self.extremes[1] = 0.0
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                ti.atomic_max(self.extremes[0], self.p.vel[i].norm())
-                ti.atomic_max(self.extremes[1], self.p.acc[i].norm())
+        for b in range(self.n_blocks):
+            vmax, amax = ti.cast(0.0, self.p.dtype), ti.cast(0.0, self.p.dtype)
+            for i in range(b * self.block, ti.min((b + 1) * self.block, self.p.n)):
+                if self.p.kind[i] == FLUID:
+                    vmax = ti.max(vmax, self.p.vel[i].norm())
+                    amax = ti.max(amax, self.p.acc[i].norm())
+            ti.atomic_max(self.extremes[0], vmax)
+            ti.atomic_max(self.extremes[1], amax)
 
     def time_step(self) -> float:
         if self.time_cfg.dt is not None:
