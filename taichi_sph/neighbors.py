@@ -66,8 +66,11 @@ class CellGrid:
         """r_ij = x_i - x_j, minimum image on periodic axes."""
         dr = xi - xj
         for d in ti.static(range(self.dim)):
-            if ti.static(self.periodic[d]):
-                dr[d] -= self.length[d] * ti.round(dr[d] / self.length[d])
+            if ti.static(self.periodic[d]):  # both inside the box: |dr| < length
+                if dr[d] > 0.5 * self.length[d]:
+                    dr[d] -= self.length[d]
+                elif dr[d] < -0.5 * self.length[d]:
+                    dr[d] += self.length[d]
         return dr
 
     # ------------------------------------------------------------ sort
@@ -131,8 +134,8 @@ class CellGrid:
     def for_each_neighbor(self, i, pos: ti.template(), body: ti.template(), acc: ti.template()):
         """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell).
 
-        Cells are numbered x fastest, so on a non-periodic x axis the three cells of a row are one contiguous
-        range of particles: 3^(n-1) ranges per particle. The loops are runtime loops (not unrolled): one copy of
+        Cells are numbered x fastest, so the three cells of a row are one contiguous range of particles (3^(n-1)
+        ranges per particle) except where a periodic x axis wraps. The loops are runtime loops (not unrolled): one copy of
         the pair body per kernel keeps the compile time small.
         """
         xi = pos[i]
@@ -147,7 +150,10 @@ class CellGrid:
                 elif c[d] < 0 or c[d] >= self.ncell[d]:
                     inside = False
             if inside:
+                wraps = False
                 if ti.static(self.periodic[0]):
+                    wraps = ci[0] == 0 or ci[0] == self.ncell[0] - 1
+                if wraps:  # the row's cells at both ends of a periodic x axis, one by one
                     for off in range(-1, 2):
                         c[0] = (ci[0] + off + self.ncell[0]) % self.ncell[0]
                         k = self.cell_index(c)
