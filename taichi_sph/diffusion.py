@@ -30,8 +30,8 @@ class DensityDiffusion:
         return dict(D=self.p.dtype, **({"m": ti.types.vector(self.p.dim, self.p.dtype)} if self.renormalised else {}))
 
     @ti.func
-    def pair(self, i, j, dr, r, acc: ti.template()):
-        vf = self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
+    def pair(self, i, j, dr, vf, acc: ti.template()):
+        """Add the pair sums of fluid neighbour j; vf = F(r_ij) V_j."""
         psi = 2.0 * (self.p.rho[j] - self.p.rho[i])
         if ti.static(self.renormalised):
             psi += self.grad_rho[j].dot(dr)

@@ -114,10 +114,11 @@ class Solver:
     def _continuity(self, i, j, dr, r, acc: ti.template()):
         # acc.s: s_i = sum_j V_j v_ij . grad_i W_ij (a wall contributes its prescribed velocity, stored in vel);
         # acc.D (and acc.m): delta-SPH diffusion
-        acc.s += self.p.mass[j] / self.p.rho[j] * (self.p.vel[i] - self.p.vel[j]).dot(self.kernel.grad(dr, r))
+        vf = self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]  # grad_i W_ij V_j = -r_ij vf
+        acc.s -= vf * (self.p.vel[i] - self.p.vel[j]).dot(dr)
         if ti.static(self.has_diffusion):
             if self.p.kind[j] == FLUID:
-                self.diffusion.pair(i, j, dr, r, acc)
+                self.diffusion.pair(i, j, dr, vf, acc)
 
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
