@@ -1,4 +1,5 @@
 """A headless run: config -> scene -> solver -> run folder (frames, diagnostics, snapshots, metrics)."""
+import gc
 import math
 import shutil
 import signal
@@ -23,6 +24,8 @@ class SimulationError(RuntimeError):
 
 
 def init_taichi(cfg) -> None:
+    # a previous run's fields (say, held by a traceback) must go while their runtime still exists
+    gc.collect()
     arch = ti.gpu if cfg.arch == "gpu" else ti.cpu
     ti.init(arch=arch, default_fp=ti.f64 if cfg.precision == "f64" else ti.f32, offline_cache=True,
             log_level=ti.WARN)

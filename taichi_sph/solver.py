@@ -86,8 +86,6 @@ class Solver:
         self.has_bulk = self.bulk is not None
         self.wall_friction = self.walls is not None and self.walls.no_slip
 
-        self.block = 1 if cfg.arch == "gpu" else 64
-        self.n_blocks = (n + self.block - 1) // self.block
         self.extremes = ti.field(dtype, 2)  # max |v|, max |a| over fluid
         self.power = ti.field(ti.f64, ())  # viscous dissipation power sum_a m_a v_a . a_visc_a
         self.dissipated = ti.field(ti.f64, ())  # its time integral
@@ -146,18 +144,14 @@ class Solver:
                     acc.visc += self.bulk.pair(i, j, dr, r, self.bulk.s[i])
 
     # ------------------------------------------------------------ passes
-    # Each pass walks particles in blocks of ``block`` (CPU: 64; GPU: 1) and adds its energy sums once per block:
-    # one global atomic per particle costs as much as a neighbour pass's arithmetic on the CPU.
     @ti.kernel
     def _density_pass(self):
         self.diffusion_power[None] = 0.0
-        for b in range(self.n_blocks):
-            power = ti.cast(0.0, ti.f64)
-            for i in range(b * self.block, ti.min((b + 1) * self.block, self.p.n)):
-                if self.p.kind[i] == FLUID:
-                    power += self._density_rate(i)
-            if ti.static(self.has_diffusion):
-                self.diffusion_power[None] += power
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                power = self._density_rate(i)
+                if ti.static(self.has_diffusion):
+                    self.diffusion_power[None] += power
 
     @ti.func
     def _density_rate(self, i):
@@ -178,15 +172,14 @@ class Solver:
         self.power[None] = 0.0
         if ti.static(self.has_repulsion):
             self.repulsion.energy[None] = 0.0
-        for b in range(self.n_blocks):
-            sums = ti.Vector([0.0, 0.0], ti.f64)  # viscous power, wall energy
-            for i in range(b * self.block, ti.min((b + 1) * self.block, self.p.n)):
-                if self.p.kind[i] == FLUID:
-                    sums += self._acceleration(i)
-            if ti.static(self.has_viscosity):
-                self.power[None] += sums[0]
-            if ti.static(self.has_repulsion):
-                self.repulsion.energy[None] += sums[1]
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                sums = self._acceleration(i)
+                if ti.static(self.has_viscosity):
+                    self.power[None] += sums[0]
+                if ti.static(self.has_repulsion):
+                    if sums[1] > 0.0:
+                        self.repulsion.energy[None] += sums[1]
 
     @ti.func
     def _acceleration(self, i):
@@ -293,14 +286,10 @@ class Solver:
     def _extremes(self):
         self.extremes[0] = 0.0
         self.extremes[1] = 0.0
-        for b in range(self.n_blocks):
-            vmax, amax = ti.cast(0.0, self.p.dtype), ti.cast(0.0, self.p.dtype)
-            for i in range(b * self.block, ti.min((b + 1) * self.block, self.p.n)):
-                if self.p.kind[i] == FLUID:
-                    vmax = ti.max(vmax, self.p.vel[i].norm())
-                    amax = ti.max(amax, self.p.acc[i].norm())
-            ti.atomic_max(self.extremes[0], vmax)
-            ti.atomic_max(self.extremes[1], amax)
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                ti.atomic_max(self.extremes[0], self.p.vel[i].norm())
+                ti.atomic_max(self.extremes[1], self.p.acc[i].norm())
 
     def time_step(self) -> float:
         if self.time_cfg.dt is not None:
