@@ -76,7 +76,7 @@ class WallRepulsion:
     def pair(self, dr, r, acc: ti.template()):
         if r < self.r0:
             gap = 1.0 - r / self.r0
-            acc.a += 2.0 * self.K / self.r0 * gap * dr / r
+            acc.a += 2.0 * self.K / self.r0 * gap * dr / ti.max(r, 1e-6 * self.r0)
             acc.phi += self.K * gap**2
 
 

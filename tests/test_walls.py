@@ -53,3 +53,21 @@ def test_dam_break_stays_out_of_the_walls_only_with_the_repulsion(tmp_path, repu
         with pytest.raises(SimulationError, match="crossed a wall"):
             run_case("dam_break", tmp_path, *args)
         assert (tmp_path / "dam_break" / "snapshots" / "last_good.npz").is_file()
+
+
+@pytest.mark.parametrize("case, partner", [("taylor_green", FLUID), ("dam_break", 1)])
+def test_coincident_particles_give_finite_forces(case, partner):
+    # tensile pairing in lone droplets brings two particles onto one point (seen in the long MG dam break):
+    # MG's v_ab . r_ab / r^2 and the wall repulsion's r_ab / r must not turn that into NaN
+    overrides = {"taylor_green": ["params.nx=20"], "dam_break": ["params.a_over_dx=10"]}[case]
+    cfg = config.load(CASES / f"{case}.yaml", overrides + ["viscosity={model: monaghan_gingold, nu: 1.0e-6}"])
+    _, solver = make_solver(cfg)
+    state = solver.p.state()
+    pos = state["pos"].copy()
+    kind = state["kind"]
+    fluid = np.flatnonzero(kind == FLUID)
+    other = np.flatnonzero(kind == partner)
+    pos[fluid[0]] = pos[other[1] if partner == FLUID else other[0]]
+    solver.p.pos.from_numpy(pos)
+    solver._forces()
+    assert np.isfinite(solver.p.acc.to_numpy()).all()
