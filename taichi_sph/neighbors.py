@@ -135,8 +135,8 @@ class CellGrid:
         """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell).
 
         Cells are numbered x fastest, so the three cells of a row are one contiguous range of particles (3^(n-1)
-        ranges per particle) except where a periodic x axis wraps. The loops are runtime loops (not unrolled): one copy of
-        the pair body per kernel keeps the compile time small.
+        ranges per particle) except where a periodic x axis wraps. The loops are runtime loops (not unrolled): one
+        copy of the pair body per kernel keeps the compile time small.
         """
         xi = pos[i]
         ci = self.cell_coord(xi)

@@ -8,9 +8,9 @@ Equations (PHYSICS.md), for fluid particle a:
 The conjugate form is the energy conjugate of this continuity form: the pressure work equals minus the change of
 stored energy pair by pair, so E_kin + E_pot + E_int (+ E_wall of the wall repulsion) minus the viscous and
 diffusive work is conserved by the semi-discrete equations and the budget closes at the integrator's order
-(Taylor-Green: 3.4e-4, 8.3e-5, 2.1e-5 as dt halves). The symmetric form leaves an O(Mach^2) imbalance (0.5 % of the kinetic energy, at any dt) but holds
-fluid off walls better (with the conjugate form a near-inviscid dam break at a/dx = 20 loses a particle through
-the far wall at t = 0.47 s).
+(Taylor-Green: 3.4e-4, 8.3e-5, 2.1e-5 as dt halves). The symmetric form leaves an O(Mach^2) imbalance (0.5 % of
+the kinetic energy, at any dt) but holds fluid off walls better (with the conjugate form a near-inviscid dam
+break at a/dx = 20 lost a particle through the far wall at t = 0.47 s, before the wall repulsion existed).
 Integrator: kick-drift-kick leapfrog with (x, rho) drifted together by the half-step velocity, second order and
 time-symmetric:
     v^(n+1/2) = v^n + dt/2 a^n,   x^(n+1) = x^n + dt v^(n+1/2),
