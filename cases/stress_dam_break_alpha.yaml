@@ -5,10 +5,7 @@ description: >
   re-entry, to t sqrt(g/a) = 8, with artificial viscosity alpha = 0.01. The walls are 6a (three column heights)
   high: the run-up jet overtops the 3a walls of dam_break.yaml.
 viscosity: {model: artificial, alpha: 0.01}
-geometry:
-  fluid:
-    - {lo: [0.0, 0.0], hi: [a, 2 * a]}
-  tank: {lo: [0.0, 0.0], hi: [4 * a, 6 * a]}
+geometry: {tank: {hi: [4 * a, 6 * a]}}
 time: {end: 8 / sqrt(9.81 / a)}
 output: {frame_interval: 0.02, snapshot_interval: 0.25}
 # lone splash droplets reach |rho - rho0| = 0.2 rho0 (continuity with few neighbours): not a blow-up

@@ -40,6 +40,13 @@ from .viscosity import bulk as bulk_term
 from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
 
+@ti.func
+def _raise(target: ti.template(), k: ti.template(), value):
+    """target[k] = max(target[k], value); reads first, so the (slow) atomic runs only where the maximum may grow."""
+    if value > target[k]:
+        ti.atomic_max(target[k], value)
+
+
 @ti.data_oriented
 class Solver:
     def __init__(self, cfg, scene):
@@ -287,12 +294,9 @@ class Solver:
         self.extremes[0] = 0.0
         self.extremes[1] = 0.0
         for i in self.p.pos:
-            if self.p.kind[i] == FLUID:  # read first: an atomic only where the maximum may grow (atomics are slow)
-                v, a = self.p.vel[i].norm(), self.p.acc[i].norm()
-                if v > self.extremes[0]:
-                    ti.atomic_max(self.extremes[0], v)
-                if a > self.extremes[1]:
-                    ti.atomic_max(self.extremes[1], a)
+            if self.p.kind[i] == FLUID:
+                _raise(self.extremes, 0, self.p.vel[i].norm())
+                _raise(self.extremes, 1, self.p.acc[i].norm())
 
     def time_step(self) -> float:
         if self.time_cfg.dt is not None:
@@ -353,11 +357,8 @@ class Solver:
                 if ti.static(self.has_gravity):
                     self.sums[1] -= m * ti.cast(self.gravity.value(), ti.f64).dot(ti.cast(self.p.pos[i], ti.f64))
                 self.sums[2] += m * self.eos.internal_energy(rho)
-                speed, deviation = v.norm(), ti.abs(rho - self.eos.rho0) / self.eos.rho0
-                if speed > self.sums[3]:
-                    ti.atomic_max(self.sums[3], speed)
-                if deviation > self.sums[4]:
-                    ti.atomic_max(self.sums[4], deviation)
+                _raise(self.sums, 3, v.norm())
+                _raise(self.sums, 4, ti.abs(rho - self.eos.rho0) / self.eos.rho0)
 
     def diagnostics(self) -> dict:
         self._reduce()
