@@ -50,9 +50,13 @@ class DensityDiffusion:
     def gradient_terms(self, i, j, dr, r, acc: ti.template()):
         """Accumulate L_i (acc.L) and the unrenormalised gradient (acc.g) over fluid neighbours."""
         if self.p.kind[j] == FLUID:
-            vf = self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]
-            acc.L += dr.outer_product(dr) * vf
-            acc.g -= (self.p.rho[j] - self.p.rho[i]) * dr * vf
+            self.gradient_pair(i, j, dr, self.kernel.F(r) * self.p.mass[j] / self.p.rho[j], acc)
+
+    @ti.func
+    def gradient_pair(self, i, j, dr, vf, acc: ti.template()):
+        """The terms of fluid neighbour j; vf = F(r_ij) V_j."""
+        acc.L += dr.outer_product(dr) * vf
+        acc.g -= (self.p.rho[j] - self.p.rho[i]) * dr * vf
 
     @ti.kernel
     def renormalised_gradient(self):

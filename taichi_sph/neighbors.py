@@ -1,7 +1,9 @@
 """Cell-linked neighbour search: counting sort by cell + prefix sum, particles reordered by cell.
 
-Cells are at least one support radius wide, so the neighbours of a particle lie in its own and the 3^n adjacent
-cells. On a periodic axis the cell index wraps and the pair distance takes the minimum image.
+Cells are at least half a support radius wide, so the neighbours of a particle lie within two cells of its own
+(5^n cells: in 2-D with h = 2 dx, 100 dx^2 scanned per particle for the 50 dx^2 inside the support, where cells one
+support wide scan 144 dx^2: fewer rejected candidates, fewer mispredicted branches). On a periodic
+axis the cell index wraps and the pair distance takes the minimum image.
 The order inside a cell follows the previous particle order, so the sort (and every sum after it) is deterministic.
 """
 import math
@@ -16,10 +18,11 @@ class CellGrid:
         self.dim, self.n = dim, n_particles
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
-        ncell = [max(1, int(math.floor(length[d] / support))) for d in range(dim)]
+        self.reach = 2  # cells per support radius: a particle's neighbours lie within `reach` cells of its own
+        ncell = [max(1, int(math.floor(self.reach * length[d] / support))) for d in range(dim)]
         self.periodic = tuple(bool(p) for p in periodic)
         for d in range(dim):
-            if self.periodic[d] and ncell[d] < 3:
+            if self.periodic[d] and ncell[d] < 3 * self.reach:
                 raise ValueError(f"periodic axis {d}: the domain ({length[d]:g}) must span at least 3 kernel "
                                  f"supports ({3 * support:g})")
         self.ncell = tuple(ncell)
@@ -134,13 +137,13 @@ class CellGrid:
     def for_each_neighbor(self, i, pos: ti.template(), body: ti.template(), acc: ti.template()):
         """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell).
 
-        Cells are numbered x fastest, so the three cells of a row are one contiguous range of particles (3^(n-1)
-        ranges per particle) except where a periodic x axis wraps. The loops are runtime loops (not unrolled): one
-        copy of the pair body per kernel keeps the compile time small.
+        Cells are numbered x fastest, so the 2 reach + 1 cells of a row are one contiguous range of particles
+        ((2 reach + 1)^(n-1) ranges per particle) except where a periodic x axis wraps. The loops are runtime loops
+        (not unrolled): one copy of the pair body per kernel keeps the compile time small.
         """
         xi = pos[i]
         ci = self.cell_coord(xi)
-        for row in ti.grouped(ti.ndrange(*([(-1, 2)] * (self.dim - 1)))):
+        for row in ti.grouped(ti.ndrange(*([(-self.reach, self.reach + 1)] * (self.dim - 1)))):
             c = ci
             inside = True
             for d in ti.static(range(1, self.dim)):
@@ -152,16 +155,16 @@ class CellGrid:
             if inside:
                 wraps = False
                 if ti.static(self.periodic[0]):
-                    wraps = ci[0] == 0 or ci[0] == self.ncell[0] - 1
+                    wraps = ci[0] < self.reach or ci[0] >= self.ncell[0] - self.reach
                 if wraps:  # the row's cells at both ends of a periodic x axis, one by one
-                    for off in range(-1, 2):
+                    for off in range(-self.reach, self.reach + 1):
                         c[0] = (ci[0] + off + self.ncell[0]) % self.ncell[0]
                         k = self.cell_index(c)
                         self._scan(i, xi, pos, self.cell_start[k], self.cell_start[k + 1], body, acc)
                 else:
-                    c[0] = ti.max(ci[0] - 1, 0)
+                    c[0] = ti.max(ci[0] - self.reach, 0)
                     first = self.cell_start[self.cell_index(c)]
-                    c[0] = ti.min(ci[0] + 1, self.ncell[0] - 1)
+                    c[0] = ti.min(ci[0] + self.reach, self.ncell[0] - 1)
                     self._scan(i, xi, pos, first, self.cell_start[self.cell_index(c) + 1], body, acc)
 
     @ti.func

@@ -55,7 +55,6 @@ class Solver:
         self.time_cfg = cfg.time
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
-        self.p.load(scene.state())
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
         self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support)
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
@@ -77,12 +76,12 @@ class Solver:
         model = REGISTRY[cfg.viscosity.model]
         ctx = Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
         self.effective = model.effective(cfg.viscosity.params, ctx)
-        self.viscosity = model.Model(cfg.viscosity.params, ctx, self.kernel, self.p) if model.Model else None
+        self.viscosity = model.Model(cfg.viscosity.params, ctx, self.p) if model.Model else None
         self.bulk = None
         if cfg.viscosity.bulk is not None:
             lam = cfg.viscosity.bulk.second_viscosity(self.effective.mu, cfg.dim)
             self.effective = self.effective.with_lambda(lam, ctx)
-            self.bulk = bulk_term.Model(cfg.viscosity.bulk, self.effective, ctx, self.kernel, self.p)
+            self.bulk = bulk_term.Model(cfg.viscosity.bulk, self.effective, ctx, self.p)
         # compile-time switches
         self.has_gravity = self.gravity is not None
         self.conjugate_pressure = cfg.pressure_gradient == "conjugate"
@@ -108,10 +107,13 @@ class Solver:
             extra["phi"] = dtype
         self.Continuity = ti.types.struct(s=dtype, **(self.diffusion.accumulator() if self.has_diffusion else {}))
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
-                                     p_i=dtype, rho_i=dtype, **extra)
+                                     p_i=dtype, inv_rho_i=dtype, **extra)
         self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
         self.dt0 = None
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
+        # every field above exists before the first kernel runs (this load): fields made later live in another
+        # SNode tree, and a pair loop reading one of those ran 1.6x slower (the Antuono gradient: 25.6 -> 16.5 ms)
+        self.p.load(scene.state())
         self._rates()
 
     # ------------------------------------------------------------ pair terms
@@ -127,28 +129,31 @@ class Solver:
 
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
+        f = self.kernel.F(r)  # once per pair: grad_i W_ij = -r_ij f
+        inv_rho_j = 1.0 / self.p.rho[j]
         if ti.static(self.fused_gradient):
-            self.diffusion.gradient_terms(i, j, dr, r, acc)
-        grad = self.kernel.grad(dr, r)
-        rho_j = self.p.rho[j]
-        pair = 0.0 * rho_j
+            if self.p.kind[j] == FLUID:
+                self.diffusion.gradient_pair(i, j, dr, f * self.p.mass[j] * inv_rho_j, acc)
+        grad = -dr * f
+        p_j = self.eos.pressure(self.p.rho[j])
+        pair = 0.0 * inv_rho_j
         if ti.static(self.conjugate_pressure):
-            pair = (acc.p_i + self.eos.pressure(rho_j)) / (acc.rho_i * rho_j)
+            pair = (acc.p_i + p_j) * acc.inv_rho_i * inv_rho_j
         else:
-            pair = acc.p_i / acc.rho_i**2 + self.eos.pressure(rho_j) / rho_j**2
+            pair = acc.p_i * acc.inv_rho_i**2 + p_j * inv_rho_j**2
         if ti.static(self.has_repulsion):
             if self.p.kind[j] != FLUID:
                 self.repulsion.pair(dr, r, acc)
         acc.a -= self.p.mass[j] * pair * grad
         if ti.static(self.has_viscosity):
             if self.p.kind[j] == FLUID:
-                acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.p.vel[j])
+                acc.visc += self.viscosity.pair(i, j, dr, r, f, self.p.vel[i] - self.p.vel[j])
                 if ti.static(self.has_bulk):
-                    acc.visc += self.bulk.pair(i, j, dr, r, self.bulk.s[j])
+                    acc.visc += self.bulk.pair(i, j, dr, r, f, self.bulk.s[j])
             elif ti.static(self.wall_friction):
-                acc.visc += self.viscosity.pair(i, j, dr, r, self.p.vel[i] - self.walls.viscous_velocity(j))
+                acc.visc += self.viscosity.pair(i, j, dr, r, f, self.p.vel[i] - self.walls.viscous_velocity(j))
                 if ti.static(self.has_bulk):
-                    acc.visc += self.bulk.pair(i, j, dr, r, self.bulk.s[i])
+                    acc.visc += self.bulk.pair(i, j, dr, r, f, self.bulk.s[i])
 
     # ------------------------------------------------------------ passes
     @ti.kernel
@@ -193,7 +198,7 @@ class Solver:
         """acc_i; returns (m_i v_i . a_visc_i, m_i phi_i): its viscous power and wall-repulsion energy."""
         rho_i = self.p.rho[i]
         zero = self.p.pos[i] * 0.0
-        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), rho_i=rho_i)  # L, g, phi start at 0
+        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), inv_rho_i=1.0 / rho_i)  # L, g, phi: 0
         self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
         if ti.static(self.fused_gradient):
             self.diffusion.store_gradient(i, acc)

@@ -98,8 +98,7 @@ class WallCrossing:
         self.hollow_hi = tuple(tuple(map(float, s.hollow_hi)) if s.hollow_hi else () for s in solids)
         self.periodic = tuple(periodic)
         self.tolerance = tolerance
-        self.deepest = ti.field(particles.dtype, ())  # deepest penetration beyond the tolerance seen, or -1
-        self.deepest[None] = -1.0
+        self.deepest = ti.field(particles.dtype, ())  # deepest penetration beyond the tolerance (> 0) seen, or 0
         self.found = ti.field(ti.i32, ())
 
     @ti.func
@@ -137,7 +136,7 @@ class WallCrossing:
 
     def crossed(self):
         """None, or (particle inside a wall now or -1 when it has left again, deepest penetration seen)."""
-        if self.deepest[None] < 0.0:
+        if self.deepest[None] <= 0.0:
             return None
         self._locate()
         return int(self.found[None]), float(self.deepest[None])

@@ -59,10 +59,11 @@ def brute_force(x, lo, hi, periodic, support):
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("periodic", ["none", "one", "all"])
-def test_cell_list_equals_brute_force(taichi_cpu, dim, periodic):
+@pytest.mark.parametrize("width", [1.0, 0.4])  # 0.4: three supports, the narrowest periodic box (6 cells)
+def test_cell_list_equals_brute_force(taichi_cpu, dim, periodic, width):
     rng = np.random.default_rng(7 + dim)
     n = 900 if dim == 2 else 1500
-    lo, hi = np.zeros(dim), np.array([1.0, 0.8, 0.6][:dim])
+    lo, hi = np.zeros(dim), np.array([width, 0.8, 0.6][:dim])
     flags = {"none": [False] * dim, "one": [True] + [False] * (dim - 1), "all": [True] * dim}[periodic]
     support = 0.13
     x = lo + rng.random((n, dim)) * (hi - lo)

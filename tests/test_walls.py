@@ -25,7 +25,7 @@ def test_depth_inside_wall_material():
         pos = state["pos"].copy()
         pos[probe] = x
         solver.p.pos.from_numpy(pos)
-        solver.crossing.deepest[None] = -1.0
+        solver.crossing.deepest[None] = 0.0
         solver._drift(0.0)  # the check runs after every drift; dt = 0 moves nothing
         found = solver.crossing.crossed()
         return None if found is None else found[1] / dx

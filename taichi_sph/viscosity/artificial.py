@@ -32,17 +32,17 @@ def effective(params: Params, ctx):
 
 @ti.data_oriented
 class Model:
-    def __init__(self, params: Params, ctx, kernel, particles):
+    def __init__(self, params: Params, ctx, particles):
         self.coef = params.alpha * ctx.h * ctx.c0
         self.xi2 = 0.01 * ctx.h**2
         self.approaching_only = params.approaching_only
-        self.kernel, self.p = kernel, particles
+        self.p = particles
 
     @ti.func
-    def pair(self, i, j, dr, r, vij):
+    def pair(self, i, j, dr, r, f, vij):
         vr = vij.dot(dr)
         a = dr * 0.0
         if ti.static(not self.approaching_only) or vr < 0.0:
             rho_ab = 0.5 * (self.p.rho[i] + self.p.rho[j])
-            a = self.coef * self.p.mass[j] / rho_ab * vr / (r * r + self.xi2) * self.kernel.grad(dr, r)
+            a = -self.coef * self.p.mass[j] / rho_ab * vr / (r * r + self.xi2) * f * dr
         return a

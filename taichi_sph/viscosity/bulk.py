@@ -34,12 +34,12 @@ def check(params: Params, path: str) -> None:
 
 @ti.data_oriented
 class Model:
-    def __init__(self, params: Params, effective, ctx, kernel, particles):
+    def __init__(self, params: Params, effective, ctx, particles):
         self.lambda_sph = effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu
-        self.kernel, self.p = kernel, particles
+        self.p = particles
         self.s = ti.field(particles.dtype, particles.n)
 
     @ti.func
-    def pair(self, i, j, dr, r, s_j):
+    def pair(self, i, j, dr, r, f, s_j):
         volume_j = self.p.mass[j] / self.p.rho[j]
-        return self.lambda_sph / self.p.rho[i] * volume_j * (self.s[i] + s_j) * self.kernel.F(r) * dr
+        return self.lambda_sph / self.p.rho[i] * volume_j * (self.s[i] + s_j) * f * dr

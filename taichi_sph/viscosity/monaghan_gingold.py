@@ -21,12 +21,12 @@ def effective(params: Params, ctx):
 
 @ti.data_oriented
 class Model:
-    def __init__(self, params: Params, ctx, kernel, particles):
+    def __init__(self, params: Params, ctx, particles):
         self.k_mu = 2.0 * (ctx.dim + 2) * params.kinematic(ctx.rho0) * ctx.rho0
         self.r2_min = 1e-12 * ctx.h**2  # coincident particles (tensile pairing in lone droplets): no 0/0
-        self.kernel, self.p = kernel, particles
+        self.p = particles
 
     @ti.func
-    def pair(self, i, j, dr, r, vij):
+    def pair(self, i, j, dr, r, f, vij):
         volume_j = self.p.mass[j] / self.p.rho[j]
-        return self.k_mu / self.p.rho[i] * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * self.kernel.grad(dr, r)
+        return -self.k_mu / self.p.rho[i] * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * f * dr

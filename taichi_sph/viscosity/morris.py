@@ -21,10 +21,10 @@ def effective(params: Params, ctx):
 
 @ti.data_oriented
 class Model:
-    def __init__(self, params: Params, ctx, kernel, particles):
+    def __init__(self, params: Params, ctx, particles):
         self.two_mu = 2.0 * params.kinematic(ctx.rho0) * ctx.rho0
-        self.kernel, self.p = kernel, particles
+        self.p = particles
 
     @ti.func
-    def pair(self, i, j, dr, r, vij):
-        return -self.two_mu * self.p.mass[j] / (self.p.rho[i] * self.p.rho[j]) * self.kernel.F(r) * vij
+    def pair(self, i, j, dr, r, f, vij):
+        return -self.two_mu * self.p.mass[j] / (self.p.rho[i] * self.p.rho[j]) * f * vij
