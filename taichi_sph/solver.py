@@ -239,10 +239,11 @@ class Solver:
     def _account_dissipation(self, dt: float):
         self.dissipated[None] += dt * self.power[None]
 
-    def _sort(self):
+    def _sort(self, carried=()):
+        """Cell sort; ``carried``: rates the next step reads before it recomputes them (after shifting: acc)."""
         self.grid.build(self.p.pos)
         # the renormalised density gradient of the last force pass is read by the density pass after the sort
-        self.p.reorder(self.grid.order, (self.diffusion.grad_rho,) if self.fused_gradient else ())
+        self.p.reorder(self.grid.order, carried + ((self.diffusion.grad_rho,) if self.fused_gradient else ()))
 
     def _forces(self):
         if self.walls is not None:
@@ -272,7 +273,8 @@ class Solver:
     def _shift_phases(self):
         if self.shifting is None:
             return ()
-        return (("shifting", lambda: self.shifting.apply(self._max_speed())), ("neighbours", self._sort))
+        return (("shifting", lambda: self.shifting.apply(self._max_speed())),
+                ("neighbours", lambda: self._sort((self.p.acc,))))  # the next step's first kick reads acc
 
     def _max_speed(self) -> float:
         self._extremes()

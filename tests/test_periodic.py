@@ -1,11 +1,14 @@
 """Periodic box: Taylor-Green decay with the artificial viscosity's equivalent nu, momentum conserved."""
+import copy
 import math
 
 import numpy as np
 
 from taichi_sph import config
 from taichi_sph.output import read_csv
-from taichi_sph.runner import make_solver
+from taichi_sph.runner import init_taichi, make_solver
+from taichi_sph.scene import build
+from taichi_sph.solver import Solver
 
 from conftest import CASES
 from helpers import final_state, run_case
@@ -52,3 +55,29 @@ def test_energy_budget_closes_at_the_integrator_order(tmp_path):
                      "pressure_gradient=conjugate", f"time.cfl={cfl}", "output.frame_interval=null").metrics
         closure.append(m["energy_budget_closure"])
     assert closure[0] < 1e-3 and closure[1] < closure[0] / 3.0, closure
+
+
+def test_result_does_not_depend_on_particle_numbering():
+    # particles are labels: the same Taylor-Green run started from reversed numbering gives the same flow to
+    # round-off. With shifting the last sort of a step comes after the forces, so it must carry acc to the next
+    # kick: at nx = 50 a shift moves a particle across a cell face within 40 steps, and without acc carried the
+    # two runs differed by 1e-5 in position
+    cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=50", "precision=f64"])
+    init_taichi(cfg)
+    scene = build(cfg)
+    flipped = copy.copy(scene)
+    for name in ("pos", "vel", "rho", "mass", "kind"):
+        setattr(flipped, name, getattr(scene, name)[::-1].copy())
+    states = []
+    for s in (scene, flipped):
+        solver = Solver(cfg, s)
+        for _ in range(40):  # particles move about 2 dx: many change cells
+            solver.step()
+        states.append(solver.p.state())
+    a, b = states
+    d = a["pos"][:, None, :] - b["pos"][None, :, :]
+    d -= np.round(d / cfg.params["L"]) * cfg.params["L"]
+    match = np.linalg.norm(d, axis=-1).argmin(axis=1)
+    assert len(set(match)) == len(match)
+    assert np.abs(a["pos"] - b["pos"][match]).max() < 1e-12
+    assert np.abs(a["vel"] - b["vel"][match]).max() < 1e-10
