@@ -31,8 +31,8 @@ class DensityDiffusion:
 
     @ti.func
     def pair(self, i, j, dr, vf, acc: ti.template()):
-        """Add the pair sums of fluid neighbour j; vf = F(r_ij) V_j."""
-        psi = 2.0 * (self.p.rho[j] - self.p.rho[i])
+        """Add the pair sums of fluid neighbour j; vf = F(r_ij) V_j, acc.rho_i = rho_i."""
+        psi = 2.0 * (self.p.rho[j] - acc.rho_i)
         if ti.static(self.renormalised):
             psi += self.grad_rho[j].dot(dr)
             acc.m += dr * vf
