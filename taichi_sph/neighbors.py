@@ -79,8 +79,7 @@ class CellGrid:
     # ------------------------------------------------------------ sort
     @ti.kernel
     def _count(self, pos: ti.template()):
-        for c in self.cell_count:
-            self.cell_count[c] = 0
+        # cell_count is all 0 here: zero when allocated, and _scatter clears each cell after use
         self.escaped[None] = -1
         for i in pos:
             x = pos[i]
@@ -125,6 +124,7 @@ class CellGrid:
                     self.order[m + 1] = self.order[m]
                     m -= 1
                 self.order[m + 1] = key
+            self.cell_count[c] = 0  # ready for the next count (one parallel loop less per sort)
 
     def build(self, pos) -> None:
         """Bin particles into cells; afterwards ``order`` maps each new index to its old one."""

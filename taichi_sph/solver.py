@@ -114,6 +114,10 @@ class Solver:
         self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
         self.dt0 = None
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
+        # the fields the sorts carry: the renormalised density gradient of the last force pass is read by the
+        # density pass after the sort; after shifting, the next step's first kick reads acc
+        self.carried = (self.diffusion.grad_rho,) if self.fused_gradient else ()
+        self.p.reserve(len(self.carried) + (self.shifting is not None))
         # every field above exists before the first kernel runs (this load): fields made later live in another
         # SNode tree, and a pair loop reading one of those ran 1.6x slower (the Antuono gradient: 25.6 -> 16.5 ms)
         self.p.load(scene.state())
@@ -243,10 +247,9 @@ class Solver:
         self.dissipated[None] += dt * self.power[None]
 
     def _sort(self, carried=()):
-        """Cell sort; ``carried``: rates the next step reads before it recomputes them (after shifting: acc)."""
+        """Cell sort; ``carried``: more fields to keep (after shifting: acc)."""
         self.grid.build(self.p.pos)
-        # the renormalised density gradient of the last force pass is read by the density pass after the sort
-        self.p.reorder(self.grid.order, carried + ((self.diffusion.grad_rho,) if self.fused_gradient else ()))
+        self.p.reorder(self.grid.order, carried + self.carried)
 
     def _forces(self):
         if self.walls is not None:
@@ -280,8 +283,7 @@ class Solver:
                 ("neighbours", lambda: self._sort((self.p.acc,))))  # the next step's first kick reads acc
 
     def _max_speed(self) -> float:
-        self._extremes()
-        return float(self.extremes[0])
+        return float(self._extremes()[0])
 
     def step(self, max_dt: float = math.inf) -> float:
         dt = min(self.time_step(), max_dt)
@@ -300,20 +302,21 @@ class Solver:
 
     # ------------------------------------------------------------ time step
     @ti.kernel
-    def _extremes(self):
+    def _extremes(self) -> ti.types.vector(2, float):
+        """(max |v|, max |a|) over fluid: returned, not read back by to_numpy (a kernel launch less a step)."""
         self.extremes[0] = 0.0
         self.extremes[1] = 0.0
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 _raise(self.extremes, 0, self.p.vel[i].norm())
                 _raise(self.extremes, 1, self.p.acc[i].norm())
+        return ti.Vector([self.extremes[0], self.extremes[1]])
 
     def time_step(self) -> float:
         if self.time_cfg.dt is not None:
             self.dt, self.dt_limit = self.time_cfg.dt, "fixed"
             return self.dt
-        self._extremes()
-        vmax, amax = (float(x) for x in self.extremes.to_numpy())
+        vmax, amax = (float(x) for x in self._extremes())
         tc = self.time_cfg
         limits = {"cfl": tc.cfl * self.h / (self.c0 + vmax)}
         if self.effective is not None and self.effective.diffusivity > 0:

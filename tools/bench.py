@@ -5,8 +5,9 @@ pair loop on the same neighbour lists.
 
 Cases: dam2d_1e4, dam2d_1e5, dam2d_1e6 (2-D dam break, h = 2 dx, Wendland C2, artificial viscosity, delta-SPH,
 walls), tg2d_1e5 (Taylor-Green with Monaghan-Gingold) and dam3d_2e5 (3-D dam break, h = 1.5 dx). Default: all but
-dam2d_1e6 and dam3d_2e5 (add them by name). Figures are medians of the repeats after a warm-up; the start-up
-(scene, fields, JIT compile or offline-cache load) is timed apart.
+dam2d_1e6 and dam3d_2e5 (add them by name). Figures are medians of the repeats after a warm-up (the fastest repeat
+too: on a shared machine it is the steadier figure); the start-up (scene, fields, JIT compile or offline-cache load)
+is timed apart.
 """
 import argparse
 import math
@@ -122,8 +123,8 @@ def bench(name: str, args):
     ti.sync()
     startup = time.perf_counter() - start
     n = len(scene.pos)
-    step_s, _ = timed(lambda: [solver.step() for _ in range(args.steps)], args.repeats)
-    step_s /= args.steps
+    step_s, step_all = timed(lambda: [solver.step() for _ in range(args.steps)], args.repeats)
+    step_s, step_min = step_s / args.steps, min(step_all) / args.steps
     solver.profile = {}
     for _ in range(args.steps):
         solver.step()
@@ -132,7 +133,7 @@ def bench(name: str, args):
     bare.run()
     bare.count()
     pairs = int(bare.pairs[None])
-    bare_s, _ = timed(bare.run, max(args.repeats, 5))
+    bare_s, bare_all = timed(bare.run, max(args.repeats, 5))
     passes = 3  # two density passes and the force pass (the Antuono gradient rides along the force pass)
     out = output_cost(cfg, scene, solver)
     per_sim_s = 1.0 / solver.dt
@@ -142,11 +143,11 @@ def bench(name: str, args):
     print(f"\n== {name}: {case} {' '.join(overrides)}, {n} particles ({scene.n_fluid} fluid), arch {args.arch}")
     print(f"start-up (scene, fields, JIT compile or cache load, 3 steps): {startup:.2f} s")
     print(f"full step: {1e3 * step_s:.2f} ms -> {n / step_s:.3g} particle-steps/s (median of {args.repeats} x "
-          f"{args.steps} steps)")
+          f"{args.steps} steps; fastest repeat {1e3 * step_min:.2f} ms -> {n / step_min:.3g})")
     print(f"pairs inside the support: {pairs / n:.1f} per particle; {passes} neighbour passes a step -> "
           f"{passes * pairs / step_s:.3g} pair interactions/s")
     print(f"bare pair loop (sum W over the same lists): {1e3 * bare_s:.2f} ms -> {pairs / bare_s:.3g} pairs/s; "
-          f"full step = {step_s / bare_s:.2f} x bare loop")
+          f"full step = {step_s / bare_s:.2f} x bare loop (fastest of each: {step_min / min(bare_all):.2f} x)")
     busy = sum(split.values())
     print("split of a step: " + ", ".join(f"{k} {100 * v / busy:.0f} %" for k, v in
                                         sorted(split.items(), key=lambda kv: -kv[1])))
