@@ -86,10 +86,12 @@ class BareLoop:
 
 
 def field_bytes(obj, seen=None) -> int:
-    """Bytes of the Taichi fields reachable from obj's attributes (each field once)."""
+    """Bytes of the Taichi fields reachable from obj's attributes and the tuples they hold (each field once)."""
     seen = set() if seen is None else seen
     total = 0
-    for value in vars(obj).values():
+    values = list(vars(obj).values())
+    values += [v for t in values if isinstance(t, tuple) for v in t]
+    for value in values:
         if id(value) in seen:
             continue
         seen.add(id(value))
