@@ -2,8 +2,8 @@
 
 Cells are at least half a support radius wide, so the neighbours of a particle lie within two cells of its own
 (5^n cells: in 2-D with h = 2 dx, 100 dx^2 scanned per particle for the 50 dx^2 inside the support, where cells one
-support wide scan 144 dx^2: fewer rejected candidates, fewer mispredicted branches). On a periodic
-axis the cell index wraps and the pair distance takes the minimum image.
+support wide scan 144 dx^2: every candidate costs a distance test, and in the vectorised pair loops the whole
+body). On a periodic axis the cell index wraps and the pair distance takes the minimum image.
 The order inside a cell follows the previous particle order, so the sort (and every sum after it) is deterministic.
 """
 import math
