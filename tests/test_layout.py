@@ -10,7 +10,9 @@ from conftest import CASES
 
 
 def fields_of(obj, seen):
-    for name, value in vars(obj).items():
+    items = list(vars(obj).items())
+    items += [(f"{name}[{k}]", v) for name, t in items if isinstance(t, tuple) for k, v in enumerate(t)]
+    for name, value in items:
         if id(value) in seen:
             continue
         seen.add(id(value))
