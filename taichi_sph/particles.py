@@ -22,31 +22,25 @@ class Particles:
         self.kind = ti.field(ti.i8, n)
         self.acc = ti.Vector.field(dim, dtype, n)
         self.drho = ti.field(dtype, n)
-        self._buffers = tuple(self._like(f) for f in self._state())  # reorder targets (more: reserve)
-        self._permutations = {}
-
-    def _state(self):
-        return tuple(getattr(self, name) for name in STATE)
+        self._moved = tuple(getattr(self, name) for name in STATE)  # the fields every reorder permutes
+        self._buffers = tuple(self._like(f) for f in self._moved)
+        self._permute = None  # the reorder kernel, made at the first reorder
 
     def _like(self, f):
         return ti.Vector.field(f.n, f.dtype, self.n) if isinstance(f, ti.MatrixField) else ti.field(f.dtype, self.n)
 
-    def reserve(self, carried: int) -> None:
-        """Buffers for ``carried`` vector fields to ride along the reorder; call before the first kernel runs."""
-        self._buffers += tuple(ti.Vector.field(self.dim, self.dtype, self.n) for _ in range(carried))
+    def carry(self, fields) -> None:
+        """Per-particle fields (values kept from one step to the next) that ride along every reorder with the
+        state; call before the first kernel runs, so that their buffers share the first SNode tree."""
+        self._moved += tuple(fields)
+        self._buffers += tuple(self._like(f) for f in fields)
 
-    def reorder(self, order, carried=()) -> None:
-        """Permute the state, and the per-particle vector fields ``carried`` (values kept across the sort), so
-        that new index k holds old particle order[k]: all fields in one pass, two parallel loops (on two cores a
-        parallel loop costs about 0.1 ms however short it is)."""
-        fields = self._state() + tuple(carried)
-        if len(fields) > len(self._buffers):
-            raise ValueError(f"reorder: {len(carried)} carried fields, buffers reserved for "
-                             f"{len(self._buffers) - len(STATE)}")
-        key = tuple(map(id, fields))
-        if key not in self._permutations:
-            self._permutations[key] = _permutation(tuple(zip(fields, self._buffers)))
-        self._permutations[key](order)
+    def reorder(self, order) -> None:
+        """Permute the state and the carried fields so that new index k holds old particle order[k]: all in one
+        kernel of two parallel loops (on two cores a parallel loop costs about 0.1 ms however short it is)."""
+        if self._permute is None:
+            self._permute = _permutation(tuple(zip(self._moved, self._buffers)))
+        self._permute(order)
 
     @property
     def real(self):

@@ -114,10 +114,10 @@ class Solver:
         self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
         self.dt0 = None
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
-        # the fields the sorts carry: the renormalised density gradient of the last force pass is read by the
-        # density pass after the sort; after shifting, the next step's first kick reads acc
-        self.carried = (self.diffusion.grad_rho,) if self.fused_gradient else ()
-        self.p.reserve(len(self.carried) + (self.shifting is not None))
+        # fields read after a sort before they are recomputed: the renormalised density gradient of the last force
+        # pass (by the density pass after the sort), and acc after shifting (by the next step's first kick)
+        self.p.carry(((self.diffusion.grad_rho,) if self.fused_gradient else ()) +
+                     ((self.p.acc,) if self.shifting is not None else ()))
         # every field above exists before the first kernel runs (this load): fields made later live in another
         # SNode tree, and a pair loop reading one of those ran 1.6x slower (the Antuono gradient: 25.6 -> 16.5 ms)
         self.p.load(scene.state())
@@ -246,10 +246,9 @@ class Solver:
     def _account_dissipation(self, dt: float):
         self.dissipated[None] += dt * self.power[None]
 
-    def _sort(self, carried=()):
-        """Cell sort; ``carried``: more fields to keep (after shifting: acc)."""
+    def _sort(self):
         self.grid.build(self.p.pos)
-        self.p.reorder(self.grid.order, carried + self.carried)
+        self.p.reorder(self.grid.order)
 
     def _forces(self):
         if self.walls is not None:
@@ -279,8 +278,7 @@ class Solver:
     def _shift_phases(self):
         if self.shifting is None:
             return ()
-        return (("shifting", lambda: self.shifting.apply(self._max_speed())),
-                ("neighbours", lambda: self._sort((self.p.acc,))))  # the next step's first kick reads acc
+        return (("shifting", lambda: self.shifting.apply(self._max_speed())), ("neighbours", self._sort))
 
     def _max_speed(self) -> float:
         return float(self._extremes()[0])

@@ -1,25 +1,12 @@
 """Every field a solver allocates is made before its first kernel runs, so all live in Taichi's first SNode tree:
 a field made after a kernel launch goes into a tree of its own, and pair loops reading one ran 1.6x slower."""
 import pytest
-import taichi as ti
 
 from taichi_sph import config
+from taichi_sph.fields import reachable_fields
 from taichi_sph.runner import make_solver
 
 from conftest import CASES
-
-
-def fields_of(obj, seen):
-    items = list(vars(obj).items())
-    items += [(f"{name}[{k}]", v) for name, t in items if isinstance(t, tuple) for k, v in enumerate(t)]
-    for name, value in items:
-        if id(value) in seen:
-            continue
-        seen.add(id(value))
-        if isinstance(value, (ti.Field, ti.MatrixField)):
-            yield name, value
-        elif hasattr(value, "__dict__") and type(value).__module__.startswith("taichi_sph"):
-            yield from fields_of(value, seen)
 
 
 # between them every feature that allocates fields: walls (no-slip), wall repulsion, the crossing check, Antuono
@@ -28,6 +15,6 @@ def fields_of(obj, seen):
                                              ("taylor_green", ["params.nx=16", "shifting.type=sun2017"])])
 def test_solver_fields_share_the_first_snode_tree(case, overrides):
     _, solver = make_solver(config.load(CASES / f"{case}.yaml", overrides))
-    trees = {name: field.snode.ptr.get_snode_tree_id() for name, field in fields_of(solver, set())}
+    trees = {name: field.snode.ptr.get_snode_tree_id() for name, field in reachable_fields(solver)}
     assert len(trees) > 15
     assert {name for name, tree in trees.items() if tree != 0} == set()

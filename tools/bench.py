@@ -25,6 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from taichi_sph import config, output  # noqa: E402
+from taichi_sph.fields import reachable_fields  # noqa: E402
 from taichi_sph.render import FrameRenderer  # noqa: E402
 from taichi_sph.runner import _view_box, color_values, make_solver  # noqa: E402
 
@@ -85,22 +86,13 @@ class BareLoop:
             self.pairs[None] += acc
 
 
-def field_bytes(obj, seen=None) -> int:
-    """Bytes of the Taichi fields reachable from obj's attributes and the tuples they hold (each field once)."""
-    seen = set() if seen is None else seen
+def field_bytes(obj) -> int:
+    """Bytes of the Taichi fields reachable from obj."""
     total = 0
-    values = list(vars(obj).values())
-    values += [v for t in values if isinstance(t, tuple) for v in t]
-    for value in values:
-        if id(value) in seen:
-            continue
-        seen.add(id(value))
-        if isinstance(value, (ti.Field, ti.MatrixField)):
-            n_comp = value.n * value.m if isinstance(value, ti.MatrixField) else 1
-            size = int(np.prod(value.shape)) if value.shape else 1
-            total += size * n_comp * np.dtype(ti.lang.util.to_numpy_type(value.dtype)).itemsize
-        elif hasattr(value, "__dict__") and type(value).__module__.startswith("taichi_sph"):
-            total += field_bytes(value, seen)
+    for _, value in reachable_fields(obj):
+        n_comp = value.n * value.m if isinstance(value, ti.MatrixField) else 1
+        size = int(np.prod(value.shape)) if value.shape else 1
+        total += size * n_comp * np.dtype(ti.lang.util.to_numpy_type(value.dtype)).itemsize
     return total
 
 
