@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 from . import config
+from .backend import ARCHS, BackendError
 from .output import OutputError
 
 
@@ -11,7 +12,7 @@ def _case_args(p, optional: bool = False):
     p.add_argument("case", nargs="?" if optional else None, help="case file (YAML)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a case key, e.g. --set viscosity.alpha=0.01 (repeatable)")
-    p.add_argument("--arch", choices=["cpu", "gpu"], help="override the case's arch")
+    p.add_argument("--arch", choices=list(ARCHS), help="override the case's arch")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -66,7 +67,7 @@ def main(argv=None) -> int:
         if args.command == "run":
             return _run(args)
         return _check(_load(args))
-    except (config.ConfigError, OutputError) as err:
+    except (config.ConfigError, OutputError, BackendError) as err:
         print(f"taichi-sph: error: {err}", file=sys.stderr)
         return 1
 

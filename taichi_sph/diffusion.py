@@ -58,7 +58,7 @@ class DensityDiffusion:
         acc.L += dr.outer_product(dr) * vf
         acc.g -= (self.p.rho[j] - self.p.rho[i]) * dr * vf
 
-    @ti.kernel
+    @ti.func
     def renormalised_gradient(self):
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:

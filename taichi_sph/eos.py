@@ -18,6 +18,16 @@ class StateEquation:
     @ti.func
     def internal_energy(self, rho):
         """Specific internal energy e(rho) with de = p / rho^2 drho and e(rho0) = 0:
-        ``e = c0^2 (ln(rho/rho0) + rho0/rho - 1) + p_b (1/rho0 - 1/rho)``; evaluate in f64."""
-        x = rho / self.rho0
-        return self.c0**2 * (ti.log(x) + 1.0 / x - 1.0) + self.p_b * (1.0 - 1.0 / x) / self.rho0
+        ``e = c0^2 (ln x + 1/x - 1) + p_b (1 - 1/x) / rho0``, x = rho / rho0. With z = (x - 1) / (x + 1),
+        ln x + 1/x - 1 = 2 z^2 / (1 + z) + 2 sum_(k >= 1) z^(2k+1) / (2k + 1): no cancellation near x = 1 (the
+        log form loses all digits of f32 there) and no log (which SPIR-V has only in f32); 30 terms reach round-off
+        for 1/3 < x < 3."""
+        y = (rho - self.rho0) / self.rho0
+        z = y / (2.0 + y)
+        z2 = z * z
+        f = 2.0 * z2 / (1.0 + z)
+        power = z
+        for k in range(1, 30):
+            power *= z2
+            f += 2.0 * power / (2 * k + 1)
+        return self.c0**2 * f + self.p_b * y / ((1.0 + y) * self.rho0)

@@ -77,7 +77,7 @@ class CellGrid:
         return dr
 
     # ------------------------------------------------------------ sort
-    @ti.kernel
+    @ti.func
     def _count(self, pos: ti.template()):
         # cell_count is all 0 here: zero when allocated, and _scatter clears each cell after use
         self.escaped[None] = -1
@@ -91,7 +91,7 @@ class CellGrid:
             self.cell_of[i] = c
             self.slot[i] = ti.atomic_add(self.cell_count[c], 1)
 
-    @ti.kernel
+    @ti.func
     def _prefix_sum(self):
         # exclusive scan in three passes: chunk totals, serial scan over chunks, scan inside each chunk
         for b in range(self.num_chunks):
@@ -111,7 +111,7 @@ class CellGrid:
                 self.cell_start[c] = s
                 s += self.cell_count[c]
 
-    @ti.kernel
+    @ti.func
     def _scatter(self):
         for i in self.cell_of:
             self.order[self.cell_start[self.cell_of[i]] + self.slot[i]] = i
@@ -126,8 +126,10 @@ class CellGrid:
                 self.order[m + 1] = key
             self.cell_count[c] = 0  # ready for the next count (one parallel loop less per sort)
 
-    def build(self, pos) -> None:
-        """Bin particles into cells; afterwards ``order`` maps each new index to its old one."""
+    @ti.func
+    def build(self, pos: ti.template()):
+        """Bin particles into cells; afterwards ``order`` maps each new index to its old one. Its loops are
+        top-level loops of the calling kernel (one launch for a whole step)."""
         self._count(pos)
         self._prefix_sum()
         self._scatter()

@@ -24,7 +24,6 @@ class Particles:
         self.drho = ti.field(dtype, n)
         self._moved = tuple(getattr(self, name) for name in STATE)  # the fields every reorder permutes
         self._buffers = tuple(self._like(f) for f in self._moved)
-        self._permute = None  # the reorder kernel, made at the first reorder
 
     def _like(self, f):
         return ti.Vector.field(f.n, f.dtype, self.n) if isinstance(f, ti.MatrixField) else ti.field(f.dtype, self.n)
@@ -35,12 +34,16 @@ class Particles:
         self._moved += tuple(fields)
         self._buffers += tuple(self._like(f) for f in fields)
 
-    def reorder(self, order) -> None:
-        """Permute the state and the carried fields so that new index k holds old particle order[k]: all in one
-        kernel of two parallel loops (on two cores a parallel loop costs about 0.1 ms however short it is)."""
-        if self._permute is None:
-            self._permute = _permutation(tuple(zip(self._moved, self._buffers)))
-        self._permute(order)
+    @ti.func
+    def reorder(self, order: ti.template()):
+        """Permute the state and the carried fields so that new index k holds old particle order[k], in two
+        loops: buffer[k] = field[order[k]], then field[k] = buffer[k]."""
+        for k in order:
+            for m in ti.static(range(len(self._moved))):
+                self._buffers[m][k] = self._moved[m][order[k]]
+        for k in order:
+            for m in ti.static(range(len(self._moved))):
+                self._moved[m][k] = self._buffers[m][k]
 
     @property
     def real(self):
@@ -54,17 +57,3 @@ class Particles:
     def state(self) -> dict:
         return {name: getattr(self, name).to_numpy() for name in STATE}
 
-
-def _permutation(pairs):
-    """A kernel permuting every (field, buffer) pair: buffer[k] = field[order[k]], then field[k] = buffer[k]."""
-
-    @ti.kernel
-    def permute(order: ti.template()):
-        for k in order:
-            for m in ti.static(range(len(pairs))):
-                pairs[m][1][k] = pairs[m][0][order[k]]
-        for k in order:
-            for m in ti.static(range(len(pairs))):
-                pairs[m][0][k] = pairs[m][1][k]
-
-    return permute

@@ -1,5 +1,4 @@
 """A headless run: config -> scene -> solver -> run folder (frames, diagnostics, snapshots, metrics)."""
-import gc
 import math
 import shutil
 import signal
@@ -9,8 +8,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import taichi as ti
 
+from . import backend
 from . import config as config_mod
 from . import output
 from .probes import make_probes
@@ -24,11 +23,7 @@ class SimulationError(RuntimeError):
 
 
 def init_taichi(cfg) -> None:
-    # a previous run's fields (say, held by a traceback) must go while their runtime still exists
-    gc.collect()
-    arch = ti.gpu if cfg.arch == "gpu" else ti.cpu
-    ti.init(arch=arch, default_fp=ti.f64 if cfg.precision == "f64" else ti.f32, offline_cache=True,
-            log_level=ti.WARN)
+    backend.init(cfg.arch, cfg.precision)
 
 
 def make_solver(cfg):
@@ -54,9 +49,9 @@ def describe(cfg, scene, solver) -> list[str]:
         physics.append(f"delta-SPH {cfg.density_diffusion.type} (delta = {cfg.density_diffusion.delta:g})")
     lines.append("physics: " + (", ".join(physics) if physics else "none beyond pressure"))
     lines.append(viscosity_line(cfg, solver.effective))
-    dt = solver.time_step()
-    lines.append(f"time step {dt:.4g} s (limited by {solver.dt_limit}); about {math.ceil(cfg.time.end / dt)} steps "
-                 f"to t = {cfg.time.end:g} s")
+    clock = solver.clock()
+    lines.append(f"time step {clock.dt:.4g} s (limited by {clock.dt_limit}); about "
+                 f"{math.ceil(cfg.time.end / clock.dt)} steps to t = {cfg.time.end:g} s")
     return lines
 
 
@@ -86,10 +81,14 @@ class RunResult:
 
 
 class _Schedule:
-    """Fires once each time t passes the next multiple of interval (never when interval is None)."""
+    """Fires once each time t passes the next multiple of interval (never when interval is None); the run's
+    steps land on those times."""
 
     def __init__(self, interval):
         self.interval, self.next = interval, 0.0
+
+    def upcoming(self) -> float:
+        return math.inf if self.interval is None else self.next
 
     def due(self, t: float) -> bool:
         if self.interval is None or t < self.next - 1e-12:
@@ -124,6 +123,18 @@ def color_values(cfg, solver, state, field: str, value_range=None):
         scale = float(np.percentile(np.abs(values), 99)) or 1.0
         default = (-scale, scale) if cfg.dim == 2 else (0.0, scale)
     return values, unit, value_range or default
+
+
+class LazyState(dict):
+    """The solver's state by name, each field read from the device when first asked for (a probe reads a few)."""
+
+    def __init__(self, solver):
+        super().__init__()
+        self.fields = dict(solver.saved)
+
+    def __missing__(self, name):
+        self[name] = self.fields[name].to_numpy()
+        return self[name]
 
 
 class EnergyBudget:
@@ -214,67 +225,80 @@ class Run:
         self.signal = signum
 
     def loop(self, max_steps: int | None = None) -> str:
-        """Step to time.end; 'done', 'failed' (self.error says why) or 'interrupted' (signal or max_steps)."""
+        """Step to time.end; 'done', 'failed' (self.error says why) or 'interrupted' (signal or max_steps).
+
+        The steps run in batches that end on a diagnostics row or an output time, with nothing read back inside
+        a batch: the clock (t, dt) is read once a batch, the state only for an output."""
         cfg, solver = self.cfg, self.solver
         handlers = {sig: signal.signal(sig, self._on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
         self.wall0 = time.perf_counter()
-        self.steps0, self.t0 = solver.steps, solver.t
-        last_progress, taken = self.wall0, 0
-        self.last_good, self.error = None, None
-        first = True
+        clock = solver.clock()
+        self.steps0, self.t0 = clock.steps, clock.t
+        last_progress, every = self.wall0, cfg.output.diagnostics_every
+        self.error = None
+        first, t_stop = True, None
         try:
             while True:
-                state = None
+                at_end = clock.t >= cfg.time.end - 1e-12
                 logged_before = first and self.resumed  # the interrupted run wrote this row already
-                if not logged_before and (solver.steps % cfg.output.diagnostics_every == 0
-                                          or solver.t >= cfg.time.end):
-                    state = self._diagnose()
+                if not logged_before and (clock.steps % every == 0 or at_end):
+                    self._diagnose()
                     if self.error:
                         return "failed"
                 first = False
-                self._outputs(state)
-                if solver.t >= cfg.time.end - 1e-12:
+                self._outputs(clock.t)
+                if at_end:
                     return "done"
+                taken = clock.steps - self.steps0
                 if self.signal is not None or (max_steps is not None and taken >= max_steps):
                     return "interrupted"
-                solver.step(max_dt=cfg.time.end - solver.t)
-                taken += 1
+                stop = min(self.frames.upcoming(), self.snaps.upcoming(), cfg.time.end)
+                if stop != t_stop:
+                    solver.stop_at(stop)
+                    t_stop = stop
+                batch = every - clock.steps % every
+                if max_steps is not None:
+                    batch = min(batch, max_steps - taken)
+                if stop - clock.t < batch * clock.dt:  # dt changes slowly: the steps that reach the stop
+                    batch = max(1, math.ceil((stop - clock.t) / clock.dt))
+                for _ in range(batch):
+                    solver.step()
+                clock = solver.clock()
                 now = time.perf_counter()
                 if now - last_progress >= cfg.output.progress_interval:
                     last_progress = now
-                    self.echo(_progress(solver, cfg, len(self.scene.pos), now - self.wall0,
-                                        solver.steps - self.steps0, self.t0))
+                    self.echo(_progress(clock, cfg, len(self.scene.pos), now - self.wall0,
+                                        clock.steps - self.steps0, self.t0))
         finally:
             for sig, handler in handlers.items():
                 signal.signal(sig, handler)
             self.diag.close()
 
-    def _diagnose(self):
+    def _diagnose(self) -> None:
         solver = self.solver
         row = solver.diagnostics()
         self.diag.write(row)
         self.budget.record(row)
-        state = solver.checkpoint()
-        self.error = solver.health(state) or _limits_crossed(self.cfg.stop_if, solver, row) or \
-            self.budget.growth_error(self.cfg.stop_if.energy_growth, solver.t)
+        self.error = solver.health() or _limits_crossed(self.cfg.stop_if, solver.row_clock, row) or \
+            self.budget.growth_error(self.cfg.stop_if.energy_growth, row["t"])
         if self.error:
-            return None
-        self.last_good = state
+            return
+        solver.keep_good()
+        state = LazyState(solver)
         for probe in self.probes:
-            probe.record(solver.t, row, state)
-        return state
+            probe.record(row["t"], row, state)
 
-    def _outputs(self, state) -> None:
+    def _outputs(self, t: float) -> None:
         solver, cfg = self.solver, self.cfg
-        if self.renderer is not None and self.frames.due(solver.t):
-            state = state or solver.p.state()
-            values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
+        if self.renderer is not None and self.frames.due(t):
+            values, unit, vrange = color_values(cfg, solver, LazyState(solver), cfg.output.color_by,
+                                                cfg.output.color_range)
             if self.frame_count == 0:
                 write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend)
             self.renderer.render(solver.p.pos, solver.p.kind, values, vrange,
                                  self.folder / "frames" / f"frame_{self.frame_count:05d}.png")
             self.frame_count += 1
-        if self.snaps.due(solver.t):
+        if self.snaps.due(t):
             self.snap_count += 1
             self._checkpoint(f"snap_{self.snap_count - 1:05d}.npz")
 
@@ -282,9 +306,10 @@ class Run:
     def finish(self, status: str) -> RunResult:
         cfg, solver = self.cfg, self.solver
         wall = time.perf_counter() - self.wall0
-        steps = solver.steps - self.steps0
+        clock = solver.clock()
+        steps = clock.steps - self.steps0
         if status == "failed":
-            state = self.last_good
+            state = solver.last_good()
             if state is not None:
                 output.write_snapshot(self.folder / "snapshots" / "last_good.npz",
                                       {**state, "p": solver.pressure(state["rho"])})
@@ -292,7 +317,7 @@ class Run:
             saved = self._checkpoint("final.npz" if status == "done" else "interrupted.npz")
         metrics = {"case": cfg.name, "viscous_model": cfg.viscosity.model, "dim": cfg.dim, "dx": cfg.dx,
                    "h": cfg.h, "particles": len(self.scene.pos), "fluid_particles": self.scene.n_fluid,
-                   "steps": solver.steps, "t_end": solver.t, "wall_s": wall,
+                   "steps": clock.steps, "t_end": clock.t, "wall_s": wall,
                    "particle_steps_per_s": len(self.scene.pos) * steps / max(wall, 1e-9),
                    "frames": self.frame_count, "status": {"done": "ok"}.get(status, status)}
         if solver.effective is not None:
@@ -305,11 +330,11 @@ class Run:
             metrics["error"] = self.error
         output.write_metrics(self.folder / "metrics.json", metrics)
         if status == "failed":
-            raise SimulationError(f"{self.error}; run stopped at step {solver.steps}. Last good state: "
+            raise SimulationError(f"{self.error}; run stopped at step {clock.steps}. Last good state: "
                                   f"{self.folder / 'snapshots' / 'last_good.npz'}; diagnostics kept in "
                                   f"{self.folder / 'diagnostics.csv'}")
         if status == "interrupted":
-            self.echo(f"stopped at t = {solver.t:.6g} (step {solver.steps}); state saved in {saved}. "
+            self.echo(f"stopped at t = {clock.t:.6g} (step {clock.steps}); state saved in {saved}. "
                       f"Continue with: taichi-sph run --resume {self.folder}")
         else:
             self.echo(f"done: {steps} steps, {wall:.1f} s wall, {metrics['particle_steps_per_s']:.3g} "
@@ -382,18 +407,18 @@ def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None)
     return job.finish(job.loop(max_steps))
 
 
-def _limits_crossed(stop, solver, row):
+def _limits_crossed(stop, clock, row):
     if row["max_density_deviation"] > stop.density_deviation:
         return (f"density deviation {row['max_density_deviation']:.3g} exceeds stop_if.density_deviation = "
-                f"{stop.density_deviation:g} at t = {solver.t:.6g}")
-    if solver.dt_limit != "fixed" and solver.steps > 0 and solver.dt < stop.dt_fraction * solver.dt0:
-        return (f"time step collapsed to {solver.dt:.3g} s (initial {solver.dt0:.3g} s, limited by "
-                f"{solver.dt_limit}) at t = {solver.t:.6g}")
+                f"{stop.density_deviation:g} at t = {clock.t:.6g}")
+    if clock.dt_limit != "fixed" and clock.steps > 0 and clock.dt < stop.dt_fraction * clock.dt0:
+        return (f"time step collapsed to {clock.dt:.3g} s (initial {clock.dt0:.3g} s, limited by "
+                f"{clock.dt_limit}) at t = {clock.t:.6g}")
     return None
 
 
-def _progress(solver, cfg, n_total: int, wall: float, steps: int, t0: float) -> str:
+def _progress(clock, cfg, n_total: int, wall: float, steps: int, t0: float) -> str:
     rate = n_total * steps / wall
-    eta = wall * (cfg.time.end - solver.t) / max(solver.t - t0, 1e-30)
-    return (f"t = {solver.t:.4g}/{cfg.time.end:g} s  step {solver.steps}  dt = {solver.dt:.3g} ({solver.dt_limit})  "
+    eta = wall * (cfg.time.end - clock.t) / max(clock.t - t0, 1e-30)
+    return (f"t = {clock.t:.4g}/{cfg.time.end:g} s  step {clock.steps}  dt = {clock.dt:.3g} ({clock.dt_limit})  "
             f"{rate:.3g} particle-steps/s  ETA {eta:.0f} s")

@@ -28,8 +28,8 @@ class Shifting:
         acc.g += (1.0 + self.R * (w / self.kernel.W(self.dx)) ** self.n) * self.kernel.grad(dr, r) * vol
         acc.w += w * vol
 
-    @ti.kernel
-    def _compute(self, scale: float):
+    @ti.func
+    def _compute(self, scale):
         for i in self.p.pos:
             self.shift[i] = self.p.pos[i] * 0.0
             if self.p.kind[i] == FLUID:
@@ -42,12 +42,14 @@ class Shifting:
                         d *= 0.25 * self.dx / length
                     self.shift[i] = d
 
-    @ti.kernel
+    @ti.func
     def _move(self):
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 self.p.pos[i] = self.grid.wrap(self.p.pos[i] + self.shift[i])
 
-    def apply(self, max_speed: float) -> None:
+    @ti.func
+    def apply(self, max_speed):
+        """Shift by the rule above (max_speed = 0: no shift); loops of the calling kernel."""
         self._compute(self.cfl * (max_speed / self.c0) * (2.0 * self.kernel.h) ** 2)
         self._move()

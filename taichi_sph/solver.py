@@ -24,10 +24,12 @@ Only the features a scene asks for are compiled in (``ti.static``) and allocated
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import taichi as ti
 
+from . import backend
 from .body_force import BodyForce
 from .diffusion import DensityDiffusion
 from .eos import StateEquation
@@ -37,7 +39,22 @@ from .particles import FLUID, Particles
 from .shifting import Shifting
 from .viscosity import REGISTRY, Context
 from .viscosity import bulk as bulk_term
+from .running import Running
 from .walls import AdamiWalls, WallCrossing, WallRepulsion
+
+LIMITS = ("cfl", "viscous", "force", "fixed")  # what sets dt
+SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
+ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0")
+COUNTS = ("step", "limit", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite particle k, else 4 n
+
+
+@dataclass(frozen=True)
+class Clock:
+    t: float
+    steps: int
+    dt: float  # the step rule's dt at the current state (the next step's, before any cut at t_stop)
+    dt_limit: str
+    dt0: float | None  # the rule's dt at the first step
 
 
 @ti.func
@@ -52,7 +69,9 @@ class Solver:
     def __init__(self, cfg, scene):
         dtype = ti.f64 if cfg.precision == "f64" else ti.f32
         self.dim, self.h, self.c0, self.dx = cfg.dim, cfg.h, cfg.fluid.c0, cfg.dx
-        self.time_cfg = cfg.time
+        tc = cfg.time
+        self.cfl, self.viscous_factor, self.force_factor = tc.cfl, tc.viscous_factor, tc.force_factor
+        self.fixed_dt = tc.dt if tc.dt is not None else 0.0
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
@@ -63,7 +82,7 @@ class Solver:
         self.gravity = BodyForce(g) if g is not None and any(g) else None
         self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
                                 cfg.walls.slip == "no_slip") if scene.n_wall else None
-        self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx) \
+        self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx, ti.f64 if backend.has_f64() else ti.f32) \
             if self.walls is not None and cfg.walls.repulsion > 0 else None
         self.crossing = WallCrossing(self.p, scene.solids, scene.periodic, cfg.stop_if.wall_penetration * cfg.dx) \
             if scene.solids else None
@@ -91,14 +110,29 @@ class Solver:
         self.has_viscosity = self.viscosity is not None
         self.has_bulk = self.bulk is not None
         self.wall_friction = self.walls is not None and self.walls.no_slip
+        self.has_walls = self.walls is not None
+        self.has_shifting = self.shifting is not None
+        self.diffusivity = self.effective.diffusivity if self.effective is not None else 0.0
 
-        self.extremes = ti.field(dtype, 2)  # max |v|, max |a| over fluid
-        self.power = ti.field(ti.f64, ())  # viscous dissipation power sum_a m_a v_a . a_visc_a
-        self.dissipated = ti.field(ti.f64, ())  # its time integral
+        self.extremes = ti.field(dtype, 2)  # max |v|, max |a| over fluid, at the end of the last step
+        # sums and clocks: f64 where the backend has it, else f32 (compensated where they run over the whole run)
+        has_f64 = backend.has_f64()
+        real = ti.f64 if has_f64 else ti.f32
+        self.real_sum = real
+        self.power = ti.field(real, ())  # viscous dissipation power sum_a m_a v_a . a_visc_a
+        self.dissipated = Running(real, not has_f64)  # its time integral
         # delta-SPH changes the stored energy by sum_a m_a (p_a / rho_a^2) D_a: its power and time integral
-        self.diffusion_power = ti.field(ti.f64, ())
-        self.diffused = ti.field(ti.f64, ())
-        self.sums = ti.field(ti.f64, 5)  # E_kin, E_pot, E_int, max |v|, max |rho - rho0| / rho0
+        self.diffusion_power = ti.field(real, ())
+        self.diffused = Running(real, not has_f64)
+        self.sums = ti.field(real, len(SUMS))
+        self.time = Running(real, not has_f64)  # t
+        self.t_stop = ti.field(real, ())  # no step goes past it (the next output time or the end)
+        self.dt_step = ti.field(dtype, ())  # dt of the step being taken
+        self.dt_first = ti.field(dtype, ())  # the rule's dt at the first step (0: none yet)
+        self.step_count = ti.field(ti.i32, ())
+        self.lands = ti.field(ti.i32, ())  # 1: this step lands on t_stop
+        self.row_out = ti.field(real, len(ROW))  # what diagnostics() and clock() read back, by ROW and COUNTS
+        self.counts_out = ti.field(ti.i32, len(COUNTS))
         # the renormalised density gradient (Antuono delta-SPH) rides along the force pass: one traversal less
         self.fused_gradient = self.diffusion is not None and self.diffusion.renormalised
         extra = dict(L=ti.types.matrix(cfg.dim, cfg.dim, dtype), g=ti.types.vector(cfg.dim, dtype)) \
@@ -111,17 +145,23 @@ class Solver:
                                           **(self.diffusion.accumulator() if self.has_diffusion else {}))
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
                                      p_i=dtype, inv_rho_i=dtype, **extra)
-        self.t, self.steps, self.dt, self.dt_limit = 0.0, 0, 0.0, ""
-        self.dt0 = None
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         # fields read after a sort before they are recomputed: the renormalised density gradient of the last force
         # pass (by the density pass after the sort), and acc after shifting (by the next step's first kick)
         self.p.carry(((self.diffusion.grad_rho,) if self.fused_gradient else ()) +
                      ((self.p.acc,) if self.shifting is not None else ()))
+        # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
+        self.saved = (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho), ("mass", self.p.mass),
+                      ("kind", self.p.kind), ("acc", self.p.acc), ("drho", self.p.drho)) + \
+            ((("grad_rho", self.diffusion.grad_rho),) if self.fused_gradient else ())
+        self._copies = tuple(self.p._like(f) for _, f in self.saved)
+        self._copy_clock = None
+        self.phases = self._phases()
         # every field above exists before the first kernel runs (this load): fields made later live in another
         # SNode tree, and a pair loop reading one of those ran 1.6x slower (the Antuono gradient: 25.6 -> 16.5 ms)
         self.p.load(scene.state())
-        self._rates()
+        self.stop_at(1e30)  # no limit
+        self._start()
 
     # ------------------------------------------------------------ pair terms
     @ti.func
@@ -162,8 +202,8 @@ class Solver:
                 if ti.static(self.has_bulk):
                     acc.visc += self.bulk.pair(i, j, dr, r, f, self.bulk.s[i])
 
-    # ------------------------------------------------------------ passes
-    @ti.kernel
+    # ------------------------------------------------------------ passes (loops of the calling kernel)
+    @ti.func
     def _density_pass(self):
         self.diffusion_power[None] = 0.0
         for i in self.p.pos:
@@ -184,9 +224,9 @@ class Solver:
         self.p.drho[i] = rho_i * acc.s + diffusion
         if ti.static(self.has_bulk):
             self.bulk.s[i] = acc.s
-        return ti.cast(self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * diffusion, ti.f64)
+        return ti.cast(self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * diffusion, self.real_sum)
 
-    @ti.kernel
+    @ti.func
     def _force_pass(self):
         self.power[None] = 0.0
         if ti.static(self.has_repulsion):
@@ -213,119 +253,199 @@ class Solver:
         if ti.static(self.has_gravity):
             a += self.gravity.value()
         self.p.acc[i] = a
-        out = ti.Vector([self.p.mass[i] * self.p.vel[i].dot(acc.visc), 0.0], ti.f64)
+        out = ti.Vector([self.p.mass[i] * self.p.vel[i].dot(acc.visc), 0.0], self.real_sum)
         if ti.static(self.has_repulsion):
             out[1] = self.p.mass[i] * acc.phi
         return out
 
-    # ------------------------------------------------------------ integrator
-    @ti.kernel
-    def _kick(self, dt: float):
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                self.p.vel[i] += 0.5 * dt * self.p.acc[i]
+    @ti.func
+    def _sort(self):
+        self.grid.build(self.p.pos)
+        self.p.reorder(self.grid.order)
 
-    @ti.kernel
-    def _drift(self, dt: float):
-        self.diffused[None] += 0.5 * dt * self.diffusion_power[None]  # the half step of rho just below
+    @ti.func
+    def _forces(self):
+        if ti.static(self.has_walls):
+            self.walls.extrapolate()
+        self._force_pass()
+
+    # ------------------------------------------------------------ integrator
+    @ti.func
+    def _begin(self):
+        """This step's dt: the rule's, cut so that t lands on t_stop and never passes it (there dt = 0, and a
+        step with dt = 0 changes nothing)."""
+        dt, _ = self._rule()
+        if self.dt_first[None] == 0.0:
+            self.dt_first[None] = dt
+        remaining = self.t_stop[None] - self.time.get()
+        self.lands[None] = 0
+        step = dt
+        if remaining <= 1e-6 * dt:
+            step = 0.0
+            self.time.assign(ti.max(self.t_stop[None], self.time.get()))
+        elif remaining <= dt:
+            step = remaining
+            self.lands[None] = 1
+        self.dt_step[None] = step
+
+    @ti.func
+    def _kick(self):
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
+                self.p.vel[i] += 0.5 * self.dt_step[None] * self.p.acc[i]
+
+    @ti.func
+    def _drift(self):
+        self.diffused.add(0.5 * self.dt_step[None] * self.diffusion_power[None])  # the half step of rho below
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                dt = self.dt_step[None]
                 self.p.rho[i] += 0.5 * dt * self.p.drho[i]
                 self.p.pos[i] = self.grid.wrap(self.p.pos[i] + dt * self.p.vel[i])
                 if ti.static(self.check_crossing):
                     self.crossing.check(self.p.pos[i])
 
-    @ti.kernel
-    def _kick_density(self, dt: float):
-        self.diffused[None] += 0.5 * dt * self.diffusion_power[None]
+    @ti.func
+    def _kick_density(self):
+        self.diffused.add(0.5 * self.dt_step[None] * self.diffusion_power[None])
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
-                self.p.rho[i] += 0.5 * dt * self.p.drho[i]
+                self.p.rho[i] += 0.5 * self.dt_step[None] * self.p.drho[i]
 
-    @ti.kernel
-    def _account_dissipation(self, dt: float):
-        self.dissipated[None] += dt * self.power[None]
-
-    def _sort(self):
-        self.grid.build(self.p.pos)
-        self.p.reorder(self.grid.order)
-
-    def _forces(self):
-        if self.walls is not None:
-            self.walls.extrapolate()
-        self._force_pass()
-
-    def _rates(self):
-        """Neighbour search and both passes at the current state (start-up)."""
-        self._sort()
-        if self.fused_gradient:
-            self.diffusion.renormalised_gradient()
-        self._density_pass()
-        self._forces()
-
-    def _phases(self, dt: float):
-        """The step as (part, call) pairs; ``profile`` times the parts."""
-        return (("integrate", lambda: self._kick(dt)),
-                ("density", self._density_pass),  # at x^n (lists still valid), v^(n+1/2)
-                ("integrate", lambda: self._drift(dt)),
-                ("neighbours", self._sort),
-                ("density", self._density_pass),  # at x^(n+1), v^(n+1/2)
-                ("integrate", lambda: self._kick_density(dt)),
-                ("forces", self._forces),
-                ("integrate", lambda: self._kick(dt)),
-                ("integrate", lambda: self._account_dissipation(dt))) + self._shift_phases()
-
-    def _shift_phases(self):
-        if self.shifting is None:
-            return ()
-        return (("shifting", lambda: self.shifting.apply(self._max_speed())), ("neighbours", self._sort))
-
-    def _max_speed(self) -> float:
-        return float(self._extremes()[0])
-
-    def step(self, max_dt: float = math.inf) -> float:
-        dt = min(self.time_step(), max_dt)
-        for part, call in self._phases(dt):
-            if self.profile is None:
-                call()
-            else:
-                ti.sync()
-                start = time.perf_counter()
-                call()
-                ti.sync()
-                self.profile[part] = self.profile.get(part, 0.0) + time.perf_counter() - start
-        self.t += dt
-        self.steps += 1
-        return dt
-
-    # ------------------------------------------------------------ time step
-    @ti.kernel
-    def _extremes(self) -> ti.types.vector(2, float):
-        """(max |v|, max |a|) over fluid: returned, not read back by to_numpy (a kernel launch less a step)."""
+    @ti.func
+    def _end_kick(self):
+        """The second half kick, and max |v|, max |a| for the next step's dt (and the shift)."""
         self.extremes[0] = 0.0
         self.extremes[1] = 0.0
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
-                _raise(self.extremes, 0, self.p.vel[i].norm())
+                v = self.p.vel[i] + 0.5 * self.dt_step[None] * self.p.acc[i]
+                self.p.vel[i] = v
+                _raise(self.extremes, 0, v.norm())
                 _raise(self.extremes, 1, self.p.acc[i].norm())
-        return ti.Vector([self.extremes[0], self.extremes[1]])
 
-    def time_step(self) -> float:
-        if self.time_cfg.dt is not None:
-            self.dt, self.dt_limit = self.time_cfg.dt, "fixed"
-            return self.dt
-        vmax, amax = (float(x) for x in self._extremes())
-        tc = self.time_cfg
-        limits = {"cfl": tc.cfl * self.h / (self.c0 + vmax)}
-        if self.effective is not None and self.effective.diffusivity > 0:
-            limits["viscous"] = tc.viscous_factor * self.h**2 / self.effective.diffusivity
-        if amax > 0:
-            limits["force"] = tc.force_factor * math.sqrt(self.h / amax)
-        self.dt_limit = min(limits, key=limits.get)
-        self.dt = limits[self.dt_limit]
-        if self.dt0 is None:
-            self.dt0 = self.dt
-        return self.dt
+    @ti.func
+    def _finish(self):
+        dt = self.dt_step[None]
+        if dt > 0.0:
+            if self.lands[None] == 1:
+                self.time.assign(self.t_stop[None])
+            else:
+                self.time.add(dt)
+            self.step_count[None] += 1
+            self.dissipated.add(dt * self.power[None])
+
+    @ti.func
+    def _shift(self):
+        if ti.static(self.has_shifting):
+            self.shifting.apply(self.extremes[0] * ti.cast(self.dt_step[None] > 0.0, self.p.dtype))
+
+    def _phases(self):
+        """The step as (part, func): each func's loops are top-level loops of the one step kernel."""
+        steps = (("integrate", self._begin), ("integrate", self._kick),
+                 ("density", self._density_pass),  # at x^n (lists still valid), v^(n+1/2)
+                 ("integrate", self._drift), ("neighbours", self._sort),
+                 ("density", self._density_pass),  # at x^(n+1), v^(n+1/2)
+                 ("integrate", self._kick_density), ("forces", self._forces),
+                 ("integrate", self._end_kick), ("integrate", self._finish))
+        if self.shifting is not None:
+            steps += (("shifting", self._shift), ("neighbours", self._sort))
+        return steps
+
+    @ti.kernel
+    def _step(self):
+        for k in ti.static(range(len(self.phases))):
+            self.phases[k][1]()
+
+    @ti.kernel
+    def _phase(self, k: ti.template()):
+        self.phases[k][1]()
+
+    @ti.kernel
+    def _start(self):
+        """Neighbour search, both passes and the dt maxima at the loaded state."""
+        self._sort()
+        if ti.static(self.fused_gradient):
+            self.diffusion.renormalised_gradient()
+        self._density_pass()
+        self._forces()
+        self.dt_step[None] = 0.0
+        self._end_kick()  # with dt = 0: the dt maxima only
+
+    @ti.kernel
+    def _resume(self):
+        """The cell lists of restored positions (already in cell order: the permutation is the identity)."""
+        self._sort()
+        self.dt_step[None] = 0.0
+        self._end_kick()  # with dt = 0: the dt maxima only
+
+    def step(self) -> None:
+        """One time step, one kernel launch, nothing read back (``clock()`` reads t and dt)."""
+        if self.profile is None:
+            self._step()
+            return
+        for k, (part, _) in enumerate(self.phases):
+            ti.sync()
+            start = time.perf_counter()
+            self._phase(k)
+            ti.sync()
+            self.profile[part] = self.profile.get(part, 0.0) + time.perf_counter() - start
+
+    def stop_at(self, t: float) -> None:
+        """No step goes past t (the last one lands on it)."""
+        self.t_stop[None] = t
+
+    # ------------------------------------------------------------ time step
+    @ti.func
+    def _rule(self):
+        """dt = min(C_cfl h / (c0 + |v|max), C_visc h^2 / nu, C_force sqrt(h / |a|max)) and which limit set it."""
+        dt = ti.cast(0.0, self.p.dtype)
+        limit = 0
+        if ti.static(self.fixed_dt > 0):
+            dt = self.fixed_dt
+            limit = ti.static(LIMITS.index("fixed"))
+        else:
+            dt = self.cfl * self.h / (self.c0 + self.extremes[0])
+            if ti.static(self.diffusivity > 0):
+                viscous = self.viscous_factor * self.h**2 / self.diffusivity
+                if viscous < dt:
+                    dt, limit = viscous, ti.static(LIMITS.index("viscous"))
+            if self.extremes[1] > 0:
+                force = self.force_factor * ti.sqrt(self.h / self.extremes[1])
+                if force < dt:
+                    dt, limit = force, ti.static(LIMITS.index("force"))
+        return dt, limit
+
+    @ti.func
+    def _write_clock(self):
+        dt, limit = self._rule()
+        self.counts_out[ti.static(COUNTS.index("step"))] = self.step_count[None]
+        self.counts_out[ti.static(COUNTS.index("limit"))] = limit
+        self.row_out[ti.static(ROW.index("t"))] = self.time.get()
+        self.row_out[ti.static(ROW.index("dt"))] = dt
+        self.row_out[ti.static(ROW.index("dt0"))] = self.dt_first[None]
+
+    @ti.kernel
+    def _read_clock(self):
+        self._write_clock()
+
+    def _clock_from(self, row, counts) -> Clock:
+        return Clock(t=float(row[ROW.index("t")]), steps=int(counts[COUNTS.index("step")]),
+                     dt=float(row[ROW.index("dt")]), dt_limit=LIMITS[int(counts[COUNTS.index("limit")])],
+                     dt0=float(row[ROW.index("dt0")]) or None)
+
+    def clock(self) -> Clock:
+        """t, steps, the rule's dt at the current state and its limit, the first step's dt."""
+        self._read_clock()
+        return self._clock_from(self.row_out.to_numpy(), self.counts_out.to_numpy())
+
+    @property
+    def t(self) -> float:
+        return self.clock().t
+
+    @property
+    def steps(self) -> int:
+        return self.clock().steps
 
     # ------------------------------------------------------------ derived fields
     @ti.func
@@ -355,76 +475,150 @@ class Solver:
         return out
 
     # ------------------------------------------------------------ diagnostics
+    @ti.func
+    def _finite(self, y):
+        """y is neither inf nor NaN, read from the exponent bits (fast-math code may assume NaN away)."""
+        ok = True
+        if ti.static(self.p.dtype == ti.f64):
+            ok = (ti.bit_cast(y, ti.i64) & ti.i64(0x7FF0000000000000)) != ti.i64(0x7FF0000000000000)
+        else:
+            ok = (ti.bit_cast(y, ti.i32) & 0x7F800000) != 0x7F800000
+        return ok
+
+    @ti.func
+    def _finite_vector(self, v):
+        ok = True
+        for d in ti.static(range(self.dim)):
+            ok = ok and self._finite(v[d])
+        return ok
+
     @ti.kernel
     def _reduce(self):
-        for k in ti.static(range(5)):
+        """The diagnostics sums and the clock into row_out and counts_out, with the health flags: the first
+        non-finite particle, escapes from the domain, wall crossings."""
+        for k in ti.static(range(len(SUMS))):
             self.sums[k] = 0.0
+        self.counts_out[ti.static(COUNTS.index("bad"))] = 4 * self.p.n
         for i in self.p.pos:
+            quantity = -1
+            if not self._finite(self.p.rho[i]):
+                quantity = 2
+            if not self._finite_vector(self.p.vel[i]):
+                quantity = 1
+            if not self._finite_vector(self.p.pos[i]):
+                quantity = 0
+            if quantity >= 0:
+                ti.atomic_min(self.counts_out[ti.static(COUNTS.index("bad"))], 4 * i + quantity)
             if self.p.kind[i] == FLUID:
-                m = ti.cast(self.p.mass[i], ti.f64)
-                v = ti.cast(self.p.vel[i], ti.f64)
-                rho = ti.cast(self.p.rho[i], ti.f64)
-                self.sums[0] += 0.5 * m * v.norm_sqr()
+                m = ti.cast(self.p.mass[i], self.real_sum)
+                v = ti.cast(self.p.vel[i], self.real_sum)
+                rho = ti.cast(self.p.rho[i], self.real_sum)
+                self.sums[ti.static(SUMS.index("kinetic"))] += 0.5 * m * v.norm_sqr()
                 if ti.static(self.has_gravity):
-                    self.sums[1] -= m * ti.cast(self.gravity.value(), ti.f64).dot(ti.cast(self.p.pos[i], ti.f64))
-                self.sums[2] += m * self.eos.internal_energy(rho)
-                _raise(self.sums, 3, v.norm())
-                _raise(self.sums, 4, ti.abs(rho - self.eos.rho0) / self.eos.rho0)
+                    g = ti.cast(self.gravity.value(), self.real_sum)
+                    self.sums[ti.static(SUMS.index("potential"))] -= m * g.dot(ti.cast(self.p.pos[i], self.real_sum))
+                self.sums[ti.static(SUMS.index("internal"))] += m * self.eos.internal_energy(rho)
+                _raise(self.sums, ti.static(SUMS.index("max_speed")), v.norm())
+                _raise(self.sums, ti.static(SUMS.index("max_density_deviation")),
+                       ti.abs(rho - self.eos.rho0) / self.eos.rho0)
+        for k in ti.static(range(len(SUMS))):
+            self.row_out[ti.static(ROW.index(SUMS[k]))] = self.sums[k]
+        self.row_out[ti.static(ROW.index("dissipation_power"))] = self.power[None]
+        self.row_out[ti.static(ROW.index("dissipated"))] = self.dissipated.get()
+        self.row_out[ti.static(ROW.index("diffused"))] = self.diffused.get()
+        self.row_out[ti.static(ROW.index("wall_energy"))] = 0.0
+        if ti.static(self.has_repulsion):
+            self.row_out[ti.static(ROW.index("wall_energy"))] = self.repulsion.energy[None]
+        self.row_out[ti.static(ROW.index("deepest"))] = 0.0
+        if ti.static(self.check_crossing):
+            self.row_out[ti.static(ROW.index("deepest"))] = self.crossing.deepest[None]
+        self.counts_out[ti.static(COUNTS.index("escaped"))] = self.grid.escaped[None]
+        self._write_clock()
 
     def diagnostics(self) -> dict:
+        """The diagnostics row, by name; the health flags read with it are kept for ``health``."""
         self._reduce()
-        kin, pot, internal, vmax, drho = (float(x) for x in self.sums.to_numpy())
-        wall = float(self.repulsion.energy[None]) if self.repulsion is not None else 0.0
-        return {"t": self.t, "step": self.steps, "dt": self.dt, "dt_limit": self.dt_limit,
-                "kinetic": kin, "potential": pot, "internal": internal, "wall_energy": wall,
-                "dissipation_power": float(self.power[None]), "dissipated": float(self.dissipated[None]),
-                "diffused": float(self.diffused[None]),
-                "budget": kin + pot + internal + wall - float(self.dissipated[None]) - float(self.diffused[None]),
-                "max_speed": vmax, "max_density_deviation": drho}
+        values, counts = self.row_out.to_numpy(), self.counts_out.to_numpy()
+        got = {name: float(values[k]) for k, name in enumerate(ROW)}
+        self._flags = {"bad": int(counts[COUNTS.index("bad")]), "escaped": int(counts[COUNTS.index("escaped")]),
+                       "deepest": got["deepest"]}
+        self.row_clock = self._clock_from(values, counts)
+        budget = got["kinetic"] + got["potential"] + got["internal"] + got["wall_energy"] - got["dissipated"] - \
+            got["diffused"]
+        clock = self.row_clock
+        return {"t": clock.t, "step": clock.steps, "dt": clock.dt, "dt_limit": clock.dt_limit,
+                **{k: got[k] for k in ("kinetic", "potential", "internal", "wall_energy", "dissipation_power",
+                                       "dissipated", "diffused")},
+                "budget": budget, "max_speed": got["max_speed"], "max_density_deviation": got["max_density_deviation"]}
+
+    def _clock_state(self) -> dict:
+        clock = self.clock()
+        data = {"t": self.time.save()[0], "steps": clock.steps, "dt0": math.nan if clock.dt0 is None else clock.dt0,
+                "dissipated": self.dissipated.save()[0], "diffused": self.diffused.save()[0]}
+        if self.time.comp is not None:  # the compensations of the f32 sums
+            data.update(t_comp=self.time.save()[1], dissipated_comp=self.dissipated.save()[1],
+                        diffused_comp=self.diffused.save()[1])
+        return data
 
     def checkpoint(self) -> dict:
         """Everything the next step reads: the state, its rates and the clocks (a resume is bit for bit)."""
-        data = {**self.p.state(), "acc": self.p.acc.to_numpy(), "drho": self.p.drho.to_numpy(),
-                "t": self.t, "steps": self.steps, "dt0": math.nan if self.dt0 is None else self.dt0, "dissipated": float(self.dissipated[None]),
-                "diffused": float(self.diffused[None])}
-        if self.diffusion is not None and self.diffusion.renormalised:
-            data["grad_rho"] = self.diffusion.grad_rho.to_numpy()
-        return data
+        return {**{name: f.to_numpy() for name, f in self.saved}, **self._clock_state()}
+
+    @ti.kernel
+    def _copy(self, forward: ti.template()):
+        for i in self.p.pos:
+            for m in ti.static(range(len(self.saved))):
+                if ti.static(forward):
+                    self._copies[m][i] = self.saved[m][1][i]
+                else:
+                    self.saved[m][1][i] = self._copies[m][i]
+
+    def keep_good(self) -> None:
+        """Copy the state on the device: the last good state, written out if the run fails later."""
+        self._copy(True)
+        self._copy_clock = self._clock_state()
+
+    def last_good(self):
+        """The state kept by ``keep_good`` (as ``checkpoint`` gives it), or None."""
+        if self._copy_clock is None:
+            return None
+        return {**{name: c.to_numpy() for (name, _), c in zip(self.saved, self._copies)}, **self._copy_clock}
 
     def restore(self, data: dict) -> None:
-        self.p.load(data)
-        self.p.acc.from_numpy(np.asarray(data["acc"], dtype=self.p.real))
-        self.p.drho.from_numpy(np.asarray(data["drho"], dtype=self.p.real))
-        if "grad_rho" in data:
-            self.diffusion.grad_rho.from_numpy(np.asarray(data["grad_rho"], dtype=self.p.real))
-        self.t, self.steps, self.dt0 = float(data["t"]), int(data["steps"]), float(data["dt0"])
-        self.dt0 = None if math.isnan(self.dt0) else self.dt0
-        self.dissipated[None] = float(data["dissipated"])
-        self.diffused[None] = float(data["diffused"])
-        self._sort()  # the cell lists of the saved positions (already in cell order: the permutation is the identity)
+        for name, f in self.saved:
+            if name in data:
+                f.from_numpy(np.asarray(data[name], dtype=np.int8 if name == "kind" else self.p.real))
+        self.time.load(float(data["t"]), float(data.get("t_comp", 0.0)))
+        self.dissipated.load(float(data["dissipated"]), float(data.get("dissipated_comp", 0.0)))
+        self.diffused.load(float(data["diffused"]), float(data.get("diffused_comp", 0.0)))
+        self.step_count[None] = int(data["steps"])
+        dt0 = float(data["dt0"])
+        self.dt_first[None] = 0.0 if math.isnan(dt0) else dt0
+        self._resume()
 
     def pressure(self, rho: np.ndarray) -> np.ndarray:
         return self.eos.c0**2 * (rho - self.eos.rho0) + self.eos.p_b
 
-    def health(self, state: dict):
-        """None when ``state`` (this solver's, just read) is usable, else a message naming the first bad particle
-        and quantity."""
-        for name in ("pos", "vel", "rho"):
-            bad = ~np.isfinite(state[name].reshape(len(state[name]), -1)).all(axis=1)
-            if bad.any():
-                k = int(np.argmax(bad))
-                return f"{name} of particle {k} is not finite ({state[name][k]}) at t = {self.t:.6g}"
-        crossed = self.crossing.crossed() if self.crossing is not None else None
-        if crossed is not None:
-            k, deepest = crossed
-            where = f"particle {k} is inside at {state['pos'][k]}" if k >= 0 else "it has left the wall again"
+    def health(self):
+        """None when the state of the last ``diagnostics`` row is usable, else a message naming the first bad
+        particle and quantity."""
+        t = self.row_clock.t
+        bad, n = int(self._flags["bad"]), self.p.n
+        if bad < 4 * n:
+            k, quantity = divmod(bad, 4)
+            name = ("pos", "vel", "rho")[quantity]
+            return f"{name} of particle {k} is not finite ({getattr(self.p, name).to_numpy()[k]}) at t = {t:.6g}"
+        if self._flags["deepest"] > 0.0:
+            k, deepest = self.crossing.crossed()
+            where = f"particle {k} is inside at {self.p.pos.to_numpy()[k]}" if k >= 0 else "it has left the wall again"
             return (f"a fluid particle crossed a wall: it went {deepest / self.dx:.3g} dx into wall material "
                     f"(stop_if.wall_penetration = {self.crossing.tolerance / self.dx:g} dx); {where} "
-                    f"(t = {self.t:.6g})")
-        if self.grid.escaped[None] >= 0:
+                    f"(t = {t:.6g})")
+        if self._flags["escaped"] >= 0:
             lo, hi = self.domain
+            pos = self.p.pos.to_numpy()
             closed = ~np.asarray(self.grid.periodic)
-            out = np.any(((state["pos"] < lo) | (state["pos"] >= hi))[:, closed], axis=1)
+            out = np.any(((pos < lo) | (pos >= hi))[:, closed], axis=1)
             k = int(np.argmax(out))
-            return f"particle {k} left the domain [{lo}, {hi}] at position {state['pos'][k]} (t = {self.t:.6g})"
+            return f"particle {k} left the domain [{lo}, {hi}] at position {pos[k]} (t = {t:.6g})"
         return None

@@ -17,6 +17,7 @@ from .solver import Solver
 from .viscosity import Context, REGISTRY
 
 MODELS = ("artificial", "morris", "monaghan_gingold", "none")
+BATCH = 10  # steps between reads of the clock
 
 
 def viscosity_at(cfg, model: str, nu: float):
@@ -60,6 +61,7 @@ class Viewer:
             self._advance(single=True)
         elif key == "r":
             self.solver.restore(self.initial)
+            self.diag = self.solver.diagnostics()
             self.echo("reset to t = 0")
         elif key == "c":
             self.field = COLOR_FIELDS[(COLOR_FIELDS.index(self.field) + 1) % len(COLOR_FIELDS)]
@@ -75,23 +77,27 @@ class Viewer:
         return True
 
     def _advance(self, single: bool = False) -> None:
+        """Steps for about budget_s of wall time (one with ``single``), in batches of BATCH between clock reads."""
         solver, end = self.solver, self.cfg.time.end
-        start, steps = time.perf_counter(), 0
-        while solver.t < end - 1e-12 and (steps == 0 or (not single and time.perf_counter() - start < self.budget_s)):
-            solver.step(max_dt=end - solver.t)
-            steps += 1
-        if steps:
-            self.rate = len(self.scene.pos) * steps / max(time.perf_counter() - start, 1e-9)
+        solver.stop_at(end)
+        start, first = time.perf_counter(), self.diag["step"]
+        while self.diag["t"] < end - 1e-12:
+            for _ in range(1 if single else BATCH):
+                solver.step()
             self.diag = solver.diagnostics()
+            if single or time.perf_counter() - start >= self.budget_s:
+                break
+        if self.diag["step"] > first:
+            self.rate = len(self.scene.pos) * (self.diag["step"] - first) / max(time.perf_counter() - start, 1e-9)
 
     # ------------------------------------------------------------ loop
     def _panel(self) -> None:
-        d, s = self.diag, self.solver
+        d = self.diag
         energy = d["kinetic"] + d["potential"] + d["internal"]
         with self.gui.sub_window("taichi-sph", 0.0, 0.0, 0.6, 0.3) as w:
             w.text(f"{self.cfg.name}: {self.cfg.viscosity.model}, colour: {self.field}")
-            w.text(f"t = {s.t:.4f} s   step {s.steps}" + ("   PAUSED" if self.paused else ""))
-            w.text(f"dt = {s.dt:.3g} s ({s.dt_limit})   {self.rate:.3g} particle-steps/s")
+            w.text(f"t = {d['t']:.4f} s   step {d['step']}" + ("   PAUSED" if self.paused else ""))
+            w.text(f"dt = {d['dt']:.3g} s ({d['dt_limit']})   {self.rate:.3g} particle-steps/s")
             w.text(f"E_kin + E_pot + E_int = {energy:.5g} J, dissipated {d['dissipated']:.3g} J")
             w.text("space n r c m s q")
 

@@ -31,7 +31,7 @@ class AdamiWalls:
             if ti.static(self.no_slip):
                 acc.vw += self.p.vel[j] * w
 
-    @ti.kernel
+    @ti.func
     def extrapolate(self):
         for i in self.p.pos:
             if self.p.kind[i] == WALL:
@@ -68,9 +68,9 @@ class WallRepulsion:
     Stiffness 2 K / r0^2: omega dt = 2 C_cfl sqrt(2 strength) (h = 2 dx), far below 2 for strength < 1.
     """
 
-    def __init__(self, strength: float, c0: float, dx: float):
+    def __init__(self, strength: float, c0: float, dx: float, sum_dtype):
         self.K, self.r0 = strength * c0**2, dx
-        self.energy = ti.field(ti.f64, ())  # E_wall at the last force pass
+        self.energy = ti.field(sum_dtype, ())  # E_wall at the last force pass
 
     @ti.func
     def pair(self, dr, r, acc: ti.template()):

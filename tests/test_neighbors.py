@@ -21,6 +21,10 @@ class NeighborLister:
         acc += 1
 
     @ti.kernel
+    def build(self):
+        self.grid.build(self.pos)
+
+    @ti.kernel
     def list_all(self):
         for i in self.pos:
             acc = 0
@@ -33,11 +37,11 @@ def cell_list_neighbors(x, lo, hi, periodic, support):
     pos = ti.Vector.field(dim, ti.f64, n)
     pos.from_numpy(x)
     grid = CellGrid(n, dim, lo, hi, periodic, support)
-    grid.build(pos)
+    lister = NeighborLister(grid, pos)
+    lister.build()
     order = grid.order.to_numpy()
     assert sorted(order) == list(range(n))  # a permutation
     pos.from_numpy(x[order])
-    lister = NeighborLister(grid, pos)
     lister.list_all()
     count, ids = lister.count.to_numpy(), lister.ids.to_numpy()
     sets = [None] * n

@@ -12,6 +12,11 @@ from conftest import CASES
 from helpers import run_case
 
 
+def run_phase(solver, func):
+    """One part of the step on its own (its own kernel)."""
+    solver._phase(next(k for k, (_, f) in enumerate(solver.phases) if f == func))
+
+
 def test_depth_inside_wall_material():
     cfg = config.load(CASES / "hydrostatic_tank.yaml", ["params.H_over_dx=10"])
     _, solver = make_solver(cfg)
@@ -26,7 +31,8 @@ def test_depth_inside_wall_material():
         pos[probe] = x
         solver.p.pos.from_numpy(pos)
         solver.crossing.deepest[None] = 0.0
-        solver._drift(0.0)  # the check runs after every drift; dt = 0 moves nothing
+        solver.dt_step[None] = 0.0
+        run_phase(solver, solver._drift)  # the check runs after every drift; dt = 0 moves nothing
         found = solver.crossing.crossed()
         return None if found is None else found[1] / dx
 
@@ -69,5 +75,5 @@ def test_coincident_particles_give_finite_forces(case, partner):
     other = np.flatnonzero(kind == partner)
     pos[fluid[0]] = pos[other[1] if partner == FLUID else other[0]]
     solver.p.pos.from_numpy(pos)
-    solver._forces()
+    run_phase(solver, solver._forces)
     assert np.isfinite(solver.p.acc.to_numpy()).all()

@@ -1,18 +1,24 @@
-"""Benchmark (not a test): particle-steps/s, pair interactions/s, the split of a step, memory, against the bare
-pair loop on the same neighbour lists.
+"""Benchmark (not a test): particle-steps/s, pair interactions/s, the split of a step, kernel launches and host
+reads a step, memory, against the bare pair loop on the same neighbour lists; and whole runs against an older
+revision.
 
-    python tools/bench.py [--cases dam2d_1e4 dam2d_1e5 ...] [--steps 20] [--repeats 3] [--arch cpu|gpu]
+    python tools/bench.py [--cases dam2d_1e4 dam2d_1e5 ...] [--steps 20] [--repeats 3] [--arch cpu|gpu|vulkan|...]
+    python tools/bench.py --cases --against REV [--runs taylor_green dam_break]
 
-Cases: dam2d_1e4, dam2d_1e5, dam2d_1e6 (2-D dam break, h = 2 dx, Wendland C2, artificial viscosity, delta-SPH,
-walls), tg2d_1e5 (Taylor-Green with Monaghan-Gingold) and dam3d_2e5 (3-D dam break, h = 1.5 dx). Default: all but
-dam2d_1e6 and dam3d_2e5 (add them by name). Figures are medians of the repeats after a warm-up (the fastest repeat
-too: on a shared machine it is the steadier figure); the start-up (scene, fields, JIT compile or offline-cache load)
-is timed apart.
+Cases: dam2d_3700 (a/dx = 34), dam2d_1e4, dam2d_1e5, dam2d_1e6 (2-D dam break, h = 2 dx, Wendland C2, artificial
+viscosity, delta-SPH, walls), tg2d_2500 (the shipped Taylor-Green, nx = 50) and tg2d_1e5 (Taylor-Green with
+Monaghan-Gingold and shifting), dam3d_2e5 (3-D dam break, h = 1.5 dx). Default: all but dam2d_1e6 and dam3d_2e5
+(add them by name). Figures are medians of the repeats after a warm-up (the fastest repeat too: on a shared machine
+it is the steadier figure); the start-up (scene, fields, JIT compile or offline-cache load) is timed apart.
+``--against REV`` builds the git revision REV in a temporary worktree and runs each case of ``--runs`` to its end
+with both (``taichi-sph run``, alternating, each on a warm offline cache), printing both walls and their ratio.
 """
 import argparse
+import json
 import math
 import resource
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -25,6 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from taichi_sph import config, output  # noqa: E402
+from taichi_sph.backend import ARCHS  # noqa: E402
 from taichi_sph.fields import reachable_fields  # noqa: E402
 from taichi_sph.render import FrameRenderer  # noqa: E402
 from taichi_sph.runner import _view_box, color_values, make_solver  # noqa: E402
@@ -45,6 +52,8 @@ def taylor_green(n_target: float):
 
 
 CASES = {
+    "dam2d_3700": lambda: ("dam_break", ["params.a_over_dx=34"]),
+    "tg2d_2500": lambda: taylor_green(2500),
     "dam2d_1e4": lambda: dam_break(1e4, 2, 2.0),
     "dam2d_1e5": lambda: dam_break(1e5, 2, 2.0),
     "dam2d_1e6": lambda: dam_break(1e6, 2, 2.0),
@@ -96,6 +105,43 @@ def field_bytes(obj) -> int:
     return total
 
 
+class HostTraffic:
+    """Counts, while active, the Taichi kernels launched from Python and the host reads (field to_numpy, a field
+    element read from Python, ti.sync): what a step costs beyond its device work."""
+
+    def __init__(self):
+        kernel, fields = sys.modules["taichi.lang.kernel_impl"].Kernel, sys.modules["taichi.lang.field"]
+        matrix = sys.modules["taichi.lang.matrix"].MatrixField
+        self.patched = [(kernel, "__call__", "launches")] + [
+            (cls, name, "reads") for cls in (fields.ScalarField, matrix) for name in ("to_numpy", "__getitem__")]
+        self.sync = ti.sync
+
+    def __enter__(self):
+        self.counts, self.depth, self.saved = {"launches": 0, "reads": 0}, 0, []
+        for cls, name, what in self.patched:
+            original = vars(cls)[name]
+            self.saved.append((cls, name, original))
+            setattr(cls, name, self._counting(original, what))
+        ti.sync = self._counting(self.sync, "reads")
+        return self
+
+    def _counting(self, call, what):
+        def counted(*args, **kwargs):
+            if self.depth == 0:  # a read's own kernels are part of the read
+                self.counts[what] += 1
+            self.depth += 1
+            try:
+                return call(*args, **kwargs)
+            finally:
+                self.depth -= 1
+        return counted
+
+    def __exit__(self, *exc):
+        for cls, name, original in self.saved:
+            setattr(cls, name, original)
+        ti.sync = self.sync
+
+
 def timed(call, repeats: int):
     times = []
     for _ in range(repeats):
@@ -117,6 +163,9 @@ def bench(name: str, args):
     ti.sync()
     startup = time.perf_counter() - start
     n = len(scene.pos)
+    with HostTraffic() as traffic:
+        for _ in range(args.steps):
+            solver.step()
     step_s, step_all = timed(lambda: [solver.step() for _ in range(args.steps)], args.repeats)
     step_s, step_min = step_s / args.steps, min(step_all) / args.steps
     solver.profile = {}
@@ -130,12 +179,14 @@ def bench(name: str, args):
     bare_s, bare_all = timed(bare.run, max(args.repeats, 5))
     passes = 3  # two density passes and the force pass (the Antuono gradient rides along the force pass)
     out = output_cost(cfg, scene, solver)
-    per_sim_s = 1.0 / solver.dt
+    per_sim_s = 1.0 / solver.clock().dt
     share = (out["frame_s"] / cfg.output.frame_interval if cfg.output.frame_interval else 0) + \
         (out["snapshot_s"] / cfg.output.snapshot_interval if cfg.output.snapshot_interval else 0)
     fields = field_bytes(solver)
     print(f"\n== {name}: {case} {' '.join(overrides)}, {n} particles ({scene.n_fluid} fluid), arch {args.arch}")
     print(f"start-up (scene, fields, JIT compile or cache load, 3 steps): {startup:.2f} s")
+    print(f"kernel launches a step: {traffic.counts['launches'] / args.steps:g}; host reads a step outside "
+          f"diagnostics rows: {traffic.counts['reads'] / args.steps:g}")
     print(f"full step: {1e3 * step_s:.2f} ms -> {n / step_s:.3g} particle-steps/s (median of {args.repeats} x "
           f"{args.steps} steps; fastest repeat {1e3 * step_min:.2f} ms -> {n / step_min:.3g})")
     print(f"pairs inside the support: {pairs / n:.1f} per particle; {passes} neighbour passes a step -> "
@@ -171,15 +222,51 @@ def output_cost(cfg, scene, solver) -> dict:
         return {"frame_s": timed(frame, 3)[0], "snapshot_s": timed(snapshot, 3)[0]}
 
 
+def whole_runs(rev: str, cases, rounds: int) -> None:
+    """Each case to its end with this tree and with revision rev (a temporary worktree), alternating."""
+    with tempfile.TemporaryDirectory() as tmp:
+        old = Path(tmp) / "old"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old), rev], check=True,
+                       capture_output=True)
+        try:
+            trees = {"this tree": ROOT, rev: old}
+            walls = {(case, tree): [] for case in cases for tree in trees}
+            for case in cases:
+                for k in range(rounds + 1):  # the first round fills the offline caches
+                    for tree, root in trees.items():
+                        out = Path(tmp) / f"{case}_{k}_{len(walls[case, tree])}"
+                        start = time.perf_counter()
+                        subprocess.run([sys.executable, "-m", "taichi_sph", "run", str(ROOT / "cases" / f"{case}.yaml"),
+                                        "--out", str(out)], cwd=root, check=True, capture_output=True)
+                        total = time.perf_counter() - start
+                        if k > 0:
+                            steps = json.loads((out / "metrics.json").read_text())["steps"]
+                            walls[case, tree].append((total, steps))
+            print(f"\n== whole runs (process wall, warm offline cache), median of {rounds}")
+            for case in cases:
+                new, ref = (statistics.median(w for w, _ in walls[case, t]) for t in trees)
+                steps = {t: walls[case, t][0][1] for t in trees}
+                print(f"{case}: this tree {new:.1f} s ({steps['this tree']} steps), {rev} {ref:.1f} s "
+                      f"({steps[rev]} steps): {ref / new:.2f} x faster")
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], capture_output=True)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="+", default=["dam2d_1e4", "dam2d_1e5", "tg2d_1e5"], choices=list(CASES))
+    ap.add_argument("--cases", nargs="*", default=["dam2d_3700", "tg2d_2500", "dam2d_1e4", "dam2d_1e5", "tg2d_1e5"],
+                    choices=list(CASES))
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--arch", choices=["cpu", "gpu"], default="cpu")
+    ap.add_argument("--arch", choices=list(ARCHS), default="cpu")
+    ap.add_argument("--against", metavar="REV", help="a git revision to run --runs against")
+    ap.add_argument("--runs", nargs="+", default=["taylor_green", "dam_break"], help="cases run to their end")
+    ap.add_argument("--rounds", type=int, default=1, help="whole runs per tree and case")
     args = ap.parse_args()
     for name in args.cases:
         bench(name, args)
+    if args.against:
+        whole_runs(args.against, args.runs, args.rounds)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,44 @@
+"""The Taichi backend a case runs on (``arch``): cpu, gpu (the first of CUDA, Vulkan, Metal, OpenGL that works),
+or one named GPU backend. 64-bit floats only where Taichi's backend has them (its ``data64`` extension: CPU and
+CUDA); elsewhere the solver's running sums are compensated f32 sums and ``precision: f64`` is refused.
+"""
+import gc
+
+import taichi as ti
+from taichi.lang import impl
+
+ARCHS = {"cpu": ti.cpu, "gpu": ti.gpu, "cuda": ti.cuda, "vulkan": ti.vulkan, "metal": ti.metal}
+
+
+class BackendError(RuntimeError):
+    """The asked-for backend cannot run this case (absent, or without what the case needs)."""
+
+
+def has_f64() -> bool:
+    """The running Taichi backend computes in 64-bit floats."""
+    return _has_f64(impl.current_cfg().arch)
+
+
+def _has_f64(arch) -> bool:
+    return bool(ti._lib.core.is_extension_supported(arch, ti._lib.core.Extension.data64))
+
+
+def init(arch: str, precision: str) -> None:
+    """ti.init on ``arch``; a backend that is not there, or f64 where the backend has none, is a BackendError."""
+    gc.collect()  # a previous run's fields (say, held by a traceback) must go while their runtime still exists
+    wanted = ARCHS[arch]
+    for attempt in range(2):
+        # fast_math off without f64: the compensated sums must not be reassociated
+        exact = wanted != ti.gpu and not _has_f64(wanted)
+        ti.init(arch=wanted, default_fp=ti.f64 if precision == "f64" else ti.f32, offline_cache=True,
+                log_level=ti.ERROR, fast_math=not exact)
+        got = impl.current_cfg().arch
+        if wanted != ti.gpu or _has_f64(got):
+            break
+        wanted = got  # gpu found a backend without f64: again, with fast_math off
+    if arch != "cpu" and got == ti.cpu:
+        raise BackendError(f"arch {arch}: no such backend on this machine (Taichi fell back to the CPU); "
+                           f"use arch: cpu")
+    if precision == "f64" and not has_f64():
+        raise BackendError(f"precision f64: the {got.name} backend has no 64-bit floats; use precision: f32 "
+                           f"(or arch: cpu)")
