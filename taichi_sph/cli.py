@@ -3,6 +3,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from taichi.lang.exception import TaichiCompilationError
+
 from . import config
 from .backend import ARCHS, BackendError
 from .output import OutputError
@@ -69,6 +71,10 @@ def main(argv=None) -> int:
         return _check(_load(args))
     except (config.ConfigError, OutputError, BackendError) as err:
         print(f"taichi-sph: error: {err}", file=sys.stderr)
+        return 1
+    except (RuntimeError, TaichiCompilationError) as err:  # a backend that cannot compile or run a kernel
+        first = next((line for line in str(err).splitlines() if line.strip()), type(err).__name__)
+        print(f"taichi-sph: error: the Taichi backend failed: {first}", file=sys.stderr)
         return 1
 
 

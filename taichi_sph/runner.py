@@ -182,7 +182,8 @@ class Run:
 
     def __init__(self, cfg, folder: Path, echo=print, resume_from: Path | None = None):
         self.cfg, self.folder, self.echo = cfg, folder, echo
-        self.scene, self.solver = make_solver(cfg)
+        self.scene = build(cfg)  # on the backend the caller started (init_taichi)
+        self.solver = Solver(cfg, self.scene)
         self.resumed = resume_from is not None
         self.frames, self.snaps = _Schedule(cfg.output.frame_interval), _Schedule(cfg.output.snapshot_interval)
         self.frame_count = self.snap_count = 0
@@ -239,14 +240,15 @@ class Run:
         first, t_stop = True, None
         try:
             while True:
-                at_end = clock.t >= cfg.time.end - 1e-12
+                t = t_stop if clock.reached else clock.t  # a landing is on t_stop exactly, whatever the precision
+                at_end = t >= cfg.time.end - 1e-12
                 logged_before = first and self.resumed  # the interrupted run wrote this row already
                 if not logged_before and (clock.steps % every == 0 or at_end):
                     self._diagnose()
                     if self.error:
                         return "failed"
                 first = False
-                self._outputs(clock.t)
+                self._outputs(t)
                 if at_end:
                     return "done"
                 taken = clock.steps - self.steps0
@@ -344,6 +346,7 @@ class Run:
 
 def run(cfg, out_dir, overwrite: bool = False, echo=print, max_steps: int | None = None) -> RunResult:
     """Run a case into a new run folder (never an existing one, unless overwrite)."""
+    init_taichi(cfg)  # a backend that cannot run the case stops before the folder exists
     folder = output.unique_folder(Path(out_dir), overwrite)
     output.check_space(folder, _output_bytes(cfg))
     job = Run(cfg, folder, echo)
@@ -403,6 +406,7 @@ def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None)
                 latest = (int(data["steps"]), path)
     if latest is None:
         raise config_mod.ConfigError(f"--resume {folder}: no snapshot to continue from")
+    init_taichi(cfg)
     job = Run(cfg, folder, echo, resume_from=latest[1])
     return job.finish(job.loop(max_steps))
 

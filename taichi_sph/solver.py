@@ -45,12 +45,13 @@ from .walls import AdamiWalls, WallCrossing, WallRepulsion
 LIMITS = ("cfl", "viscous", "force", "fixed")  # what sets dt
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
 ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0")
-COUNTS = ("step", "limit", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite particle k, else 4 n
+COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite particle k, else 4 n
 
 
 @dataclass(frozen=True)
 class Clock:
     t: float
+    reached: bool  # t is at t_stop (compared on the device, in its precision)
     steps: int
     dt: float  # the step rule's dt at the current state (the next step's, before any cut at t_stop)
     dt_limit: str
@@ -421,6 +422,7 @@ class Solver:
         dt, limit = self._rule()
         self.counts_out[ti.static(COUNTS.index("step"))] = self.step_count[None]
         self.counts_out[ti.static(COUNTS.index("limit"))] = limit
+        self.counts_out[ti.static(COUNTS.index("reached"))] = ti.cast(self.time.get() >= self.t_stop[None], ti.i32)
         self.row_out[ti.static(ROW.index("t"))] = self.time.get()
         self.row_out[ti.static(ROW.index("dt"))] = dt
         self.row_out[ti.static(ROW.index("dt0"))] = self.dt_first[None]
@@ -430,7 +432,8 @@ class Solver:
         self._write_clock()
 
     def _clock_from(self, row, counts) -> Clock:
-        return Clock(t=float(row[ROW.index("t")]), steps=int(counts[COUNTS.index("step")]),
+        return Clock(t=float(row[ROW.index("t")]), reached=bool(counts[COUNTS.index("reached")]),
+                     steps=int(counts[COUNTS.index("step")]),
                      dt=float(row[ROW.index("dt")]), dt_limit=LIMITS[int(counts[COUNTS.index("limit")])],
                      dt0=float(row[ROW.index("dt0")]) or None)
 

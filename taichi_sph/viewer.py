@@ -81,7 +81,7 @@ class Viewer:
         solver, end = self.solver, self.cfg.time.end
         solver.stop_at(end)
         start, first = time.perf_counter(), self.diag["step"]
-        while self.diag["t"] < end - 1e-12:
+        while not solver.row_clock.reached:
             for _ in range(1 if single else BATCH):
                 solver.step()
             self.diag = solver.diagnostics()
