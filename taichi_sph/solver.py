@@ -72,7 +72,7 @@ class Solver:
         self.dim, self.h, self.c0, self.dx = cfg.dim, cfg.h, cfg.fluid.c0, cfg.dx
         tc = cfg.time
         self.cfl, self.viscous_factor, self.force_factor = tc.cfl, tc.viscous_factor, tc.force_factor
-        self.fixed_dt = tc.dt if tc.dt is not None else 0.0
+        self.has_fixed_dt = tc.dt is not None
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
@@ -130,6 +130,7 @@ class Solver:
         self.t_stop = ti.field(real, ())  # no step goes past it (the next output time or the end)
         self.dt_step = ti.field(dtype, ())  # dt of the step being taken
         self.dt_first = ti.field(dtype, ())  # the rule's dt at the first step (0: none yet)
+        self.dt_fixed = ti.field(dtype, ())  # time.dt (a value, not a constant: no recompile per dt)
         self.step_count = ti.field(ti.i32, ())
         self.lands = ti.field(ti.i32, ())  # 1: this step lands on t_stop
         self.row_out = ti.field(real, len(ROW))  # what diagnostics() and clock() read back, by ROW and COUNTS
@@ -161,8 +162,14 @@ class Solver:
         # every field above exists before the first kernel runs (this load): fields made later live in another
         # SNode tree, and a pair loop reading one of those ran 1.6x slower (the Antuono gradient: 25.6 -> 16.5 ms)
         self.p.load(scene.state())
+        if self.has_fixed_dt:
+            self.dt_fixed[None] = tc.dt
+        # the rates of the loaded state: two steps with dt = 0 (the first builds the cell lists and the
+        # renormalised density gradient that the second one's density passes read); no kernel of its own to compile
+        self.stop_at(0.0)
+        self._step()
+        self._step()
         self.stop_at(1e30)  # no limit
-        self._start()
 
     # ------------------------------------------------------------ pair terms
     @ti.func
@@ -276,8 +283,6 @@ class Solver:
         """This step's dt: the rule's, cut so that t lands on t_stop and never passes it (there dt = 0, and a
         step with dt = 0 changes nothing)."""
         dt, _ = self._rule()
-        if self.dt_first[None] == 0.0:
-            self.dt_first[None] = dt
         remaining = self.t_stop[None] - self.time.get()
         self.lands[None] = 0
         step = dt
@@ -288,6 +293,8 @@ class Solver:
             step = remaining
             self.lands[None] = 1
         self.dt_step[None] = step
+        if self.dt_first[None] == 0.0 and step > 0.0:
+            self.dt_first[None] = dt
 
     @ti.func
     def _kick(self):
@@ -363,17 +370,6 @@ class Solver:
         self.phases[k][1]()
 
     @ti.kernel
-    def _start(self):
-        """Neighbour search, both passes and the dt maxima at the loaded state."""
-        self._sort()
-        if ti.static(self.fused_gradient):
-            self.diffusion.renormalised_gradient()
-        self._density_pass()
-        self._forces()
-        self.dt_step[None] = 0.0
-        self._end_kick()  # with dt = 0: the dt maxima only
-
-    @ti.kernel
     def _resume(self):
         """The cell lists of restored positions (already in cell order: the permutation is the identity)."""
         self._sort()
@@ -402,8 +398,8 @@ class Solver:
         """dt = min(C_cfl h / (c0 + |v|max), C_visc h^2 / nu, C_force sqrt(h / |a|max)) and which limit set it."""
         dt = ti.cast(0.0, self.p.dtype)
         limit = 0
-        if ti.static(self.fixed_dt > 0):
-            dt = self.fixed_dt
+        if ti.static(self.has_fixed_dt):
+            dt = self.dt_fixed[None]
             limit = ti.static(LIMITS.index("fixed"))
         else:
             dt = self.cfl * self.h / (self.c0 + self.extremes[0])

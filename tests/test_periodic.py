@@ -81,3 +81,33 @@ def test_result_does_not_depend_on_particle_numbering():
     assert len(set(match)) == len(match)
     assert np.abs(a["pos"] - b["pos"][match]).max() < 1e-12
     assert np.abs(a["vel"] - b["vel"][match]).max() < 1e-10
+
+
+def test_time_integration_is_second_order():
+    # inviscid Taylor-Green to t = 0.1 at dt = 2e-3, 1e-3, 5e-4 (f64; no shifting: a shift per step is not a
+    # term of the equations in time): the difference between successive runs falls by 2^2 = 4 as dt halves
+    # (measured 3.89 in position, 3.88 in velocity, 4.47 in density). The viscous terms see v^(n+1/2) at x^(n+1),
+    # which is first order in their part of the error
+    runs = []
+    for k in range(3):
+        dt = 2e-3 / 2**k
+        cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=20", "precision=f64", "shifting.type=none",
+                                                        "viscosity={model: none}", "pressure_gradient=conjugate",
+                                                        f"time.dt={dt}"])
+        _, solver = make_solver(cfg)
+        solver.stop_at(0.1)
+        for _ in range(round(0.1 / dt)):
+            solver.step()
+        assert solver.clock().t == 0.1 and solver.clock().steps == round(0.1 / dt)
+        runs.append(solver.checkpoint())
+    L = cfg.params["L"]
+
+    def difference(a, b):  # particles are labels: match them by position (they differ by far less than dx)
+        d = a["pos"][:, None, :] - b["pos"][None, :, :]
+        d -= np.round(d / L) * L
+        match = np.linalg.norm(d, axis=-1).argmin(axis=1)
+        return np.array([np.abs(d[np.arange(len(match)), match]).max(), np.abs(a["vel"] - b["vel"][match]).max(),
+                         np.abs(a["rho"] - b["rho"][match]).max()])
+
+    ratio = difference(runs[0], runs[1]) / difference(runs[1], runs[2])
+    assert np.all((3.5 < ratio) & (ratio < 4.8)), ratio

@@ -53,7 +53,7 @@ def test_sigint_stops_with_a_snapshot_and_says_how_to_resume(tmp_path):
     assert "Traceback" not in stderr
     snap = np.load(out / "snapshots" / "interrupted.npz")
     assert 0 < float(snap["t"]) < 0.3
-    assert read_csv(out / "diagnostics.csv")["t"].max() <= float(snap["t"])
+    assert read_csv(out / "diagnostics.csv")["t"].max() <= float(snap["t"]) * (1 + 1e-9)  # CSV: 10 digits
     res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out), "--set", "time.end=0.1"],
                          capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert res.returncode == 0, res.stderr
