@@ -14,22 +14,25 @@ import taichi as ti
 
 @ti.data_oriented
 class CellGrid:
-    def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float):
+    def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float, skin: float = 0.0):
+        """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
+        sort is still found by every neighbour within the support."""
         self.dim, self.n = dim, n_particles
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
         self.reach = 2  # cells per support radius: a particle's neighbours lie within `reach` cells of its own
-        ncell = [max(1, int(math.floor(self.reach * length[d] / support))) for d in range(dim)]
+        ncell = [max(1, int(math.floor(self.reach * length[d] / (support + skin)))) for d in range(dim)]
         self.periodic = tuple(bool(p) for p in periodic)
         for d in range(dim):
-            if self.periodic[d] and ncell[d] < 3 * self.reach:
-                raise ValueError(f"periodic axis {d}: the domain ({length[d]:g}) must span at least 3 kernel "
-                                 f"supports ({3 * support:g})")
+            if self.periodic[d] and ncell[d] < 2 * self.reach + 1:  # a row's cells must be distinct
+                raise ValueError(f"periodic axis {d}: the domain ({length[d]:g}) must span at least 2.5 times the "
+                                 f"kernel support and a margin ({2.5 * (support + skin):g})")
         self.ncell = tuple(ncell)
         self.num_cells = int(np.prod(ncell))
         self.lo = ti.Vector(list(map(float, lo)))
         self.length = ti.Vector(list(map(float, length)))
         self.cell_size = ti.Vector([length[d] / ncell[d] for d in range(dim)])
+        self.margin = min(self.reach * length[d] / ncell[d] for d in range(dim)) - support
         self.chunk = max(1, int(math.sqrt(self.num_cells)))
         self.num_chunks = (self.num_cells + self.chunk - 1) // self.chunk
 

@@ -11,14 +11,19 @@ diffusive work is conserved by the semi-discrete equations and the budget closes
 (Taylor-Green: 3.4e-4, 8.3e-5, 2.1e-5 as dt halves). The symmetric form leaves an O(Mach^2) imbalance (0.5 % of
 the kinetic energy, at any dt) but holds fluid off walls better (with the conjugate form a near-inviscid dam
 break at a/dx = 20 lost a particle through the far wall at t = 0.47 s, before the wall repulsion existed).
-Integrator: kick-drift-kick leapfrog with (x, rho) drifted together by the half-step velocity, second order and
-time-symmetric:
-    v^(n+1/2) = v^n + dt/2 a^n,   x^(n+1) = x^n + dt v^(n+1/2),
-    rho^(n+1) = rho^n + dt/2 [drho(x^n, v^(n+1/2)) + drho(x^(n+1), v^(n+1/2))],
+Integrator: kick-drift-kick leapfrog with the density advanced by the midpoint rule, second order in dt and
+time-symmetric but for the O(dt^3) density prediction:
+    v^(n+1/2) = v^n + dt/2 a^n,   x^(n+1/2) = x^n + dt/2 v^(n+1/2),   rho* = rho^n + dt/2 drho^(n-1/2),
+    rho^(n+1) = rho^n + dt drho(x^(n+1/2), v^(n+1/2), rho*),   x^(n+1) = x^(n+1/2) + dt/2 v^(n+1/2),
     v^(n+1)   = v^(n+1/2) + dt/2 a(x^(n+1), rho^(n+1)).
-Both density rates use the same v^(n+1/2): an update that mixes drho(v^(n-1/2)) and drho(v^(n+1/2)) amplifies
-acoustic modes by (1 + (k c dt)^2 / 2) a step (seen as pressure layering in a tank at rest).
-Time step: dt = min(C_cfl h / (c0 + |v|max), C_visc h^2 / nu, C_force sqrt(h / |a|max)).
+Two neighbour passes a step: continuity at the midpoint (on the cell lists of x^n: cells are wide enough, and dt
+small enough, that no particle leaves their margin in half a step) and forces at x^(n+1). The density rate
+takes the half-step velocity only: an update that mixes drho(v^(n-1/2)) and drho(v^(n+1/2)) amplifies acoustic
+modes by (1 + (k c dt)^2 / 2) a step (seen as pressure layering in a tank at rest); predicting rho* with rho^n
+instead leaves a first-order error (measured: differences falling by 2.6 instead of 4 as dt halves).
+Time step: dt = min(C_cfl h / (c0 + |v|max), C_visc h^2 / nu, C_force sqrt(h / |a|max), the margin rule).
+The whole step is one kernel launch: its parts are the top-level loops of one kernel, the dt rule runs on the
+device, and the host reads the clock once per batch of steps (``Clock``) and the state only to write it.
 Only the features a scene asks for are compiled in (``ti.static``) and allocated.
 """
 
@@ -42,7 +47,8 @@ from .viscosity import bulk as bulk_term
 from .running import Running
 from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
-LIMITS = ("cfl", "viscous", "force", "fixed")  # what sets dt
+LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
+SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
 ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0")
 COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite particle k, else 4 n
@@ -76,7 +82,8 @@ class Solver:
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
-        self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support)
+        self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support,
+                             SKIN * cfg.h)
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         g = cfg.gravity
@@ -148,10 +155,12 @@ class Solver:
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
                                      p_i=dtype, inv_rho_i=dtype, **extra)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
-        # fields read after a sort before they are recomputed: the renormalised density gradient of the last force
-        # pass (by the density pass after the sort), and acc after shifting (by the next step's first kick)
-        self.p.carry(((self.diffusion.grad_rho,) if self.fused_gradient else ()) +
+        # fields read after a sort before they are recomputed: drho (the next step's density prediction), the
+        # renormalised density gradient of the last force pass (by the next density pass), and acc after shifting
+        # (by the next step's first kick)
+        self.p.carry((self.p.drho,) + ((self.diffusion.grad_rho,) if self.fused_gradient else ()) +
                      ((self.p.acc,) if self.shifting is not None else ()))
+        self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
         self.saved = (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho), ("mass", self.p.mass),
                       ("kind", self.p.kind), ("acc", self.p.acc), ("drho", self.p.drho)) + \
@@ -297,28 +306,29 @@ class Solver:
             self.dt_first[None] = dt
 
     @ti.func
-    def _kick(self):
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                self.p.vel[i] += 0.5 * self.dt_step[None] * self.p.acc[i]
-
-    @ti.func
-    def _drift(self):
-        self.diffused.add(0.5 * self.dt_step[None] * self.diffusion_power[None])  # the half step of rho below
+    def _half_drift(self):
+        """v^(n+1/2) = v^n + dt/2 a^n, x^(n+1/2) = x^n + dt/2 v^(n+1/2), and rho^(n+1/2) predicted with the last
+        step's rate, rho^n + dt/2 drho^(n-1/2) (an O(dt^2) error, so the midpoint rule below stays second order)."""
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 dt = self.dt_step[None]
+                v = self.p.vel[i] + 0.5 * dt * self.p.acc[i]
+                self.p.vel[i] = v
+                self.p.pos[i] = self.grid.wrap(self.p.pos[i] + 0.5 * dt * v)
+                self.rho_start[i] = self.p.rho[i]
                 self.p.rho[i] += 0.5 * dt * self.p.drho[i]
-                self.p.pos[i] = self.grid.wrap(self.p.pos[i] + dt * self.p.vel[i])
-                if ti.static(self.check_crossing):
-                    self.crossing.check(self.p.pos[i])
 
     @ti.func
-    def _kick_density(self):
-        self.diffused.add(0.5 * self.dt_step[None] * self.diffusion_power[None])
+    def _drift(self):
+        """rho^(n+1) = rho^n + dt drho(x^(n+1/2), v^(n+1/2), rho^(n+1/2)), x^(n+1) = x^(n+1/2) + dt/2 v^(n+1/2)."""
+        self.diffused.add(self.dt_step[None] * self.diffusion_power[None])
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
-                self.p.rho[i] += 0.5 * self.dt_step[None] * self.p.drho[i]
+                dt = self.dt_step[None]
+                self.p.rho[i] = self.rho_start[i] + dt * self.p.drho[i]
+                self.p.pos[i] = self.grid.wrap(self.p.pos[i] + 0.5 * dt * self.p.vel[i])
+                if ti.static(self.check_crossing):
+                    self.crossing.check(self.p.pos[i])
 
     @ti.func
     def _end_kick(self):
@@ -350,11 +360,10 @@ class Solver:
 
     def _phases(self):
         """The step as (part, func): each func's loops are top-level loops of the one step kernel."""
-        steps = (("integrate", self._begin), ("integrate", self._kick),
-                 ("density", self._density_pass),  # at x^n (lists still valid), v^(n+1/2)
+        steps = (("integrate", self._begin), ("integrate", self._half_drift),
+                 ("density", self._density_pass),  # at x^(n+1/2), v^(n+1/2), on the cell lists of x^n
                  ("integrate", self._drift), ("neighbours", self._sort),
-                 ("density", self._density_pass),  # at x^(n+1), v^(n+1/2)
-                 ("integrate", self._kick_density), ("forces", self._forces),
+                 ("forces", self._forces),  # at x^(n+1), rho^(n+1)
                  ("integrate", self._end_kick), ("integrate", self._finish))
         if self.shifting is not None:
             steps += (("shifting", self._shift), ("neighbours", self._sort))
@@ -411,6 +420,12 @@ class Solver:
                 force = self.force_factor * ti.sqrt(self.h / self.extremes[1])
                 if force < dt:
                     dt, limit = force, ti.static(LIMITS.index("force"))
+            # no particle moves farther than the cells' margin m in half a step: dt/2 (|v|max + dt/2 |a|max) <= m
+            m = self.grid.margin
+            vmax = self.extremes[0]
+            moves = 4.0 * m / (vmax + ti.sqrt(vmax * vmax + 4.0 * self.extremes[1] * m))
+            if moves < dt:
+                dt, limit = moves, ti.static(LIMITS.index("neighbours"))
         return dt, limit
 
     @ti.func

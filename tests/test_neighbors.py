@@ -32,16 +32,17 @@ class NeighborLister:
             self.count[i] = acc
 
 
-def cell_list_neighbors(x, lo, hi, periodic, support):
+def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None):
+    """Neighbour sets from the cell lists of x, searched at the positions ``moved`` (default x)."""
     n, dim = x.shape
     pos = ti.Vector.field(dim, ti.f64, n)
     pos.from_numpy(x)
-    grid = CellGrid(n, dim, lo, hi, periodic, support)
+    grid = CellGrid(n, dim, lo, hi, periodic, support, skin)
     lister = NeighborLister(grid, pos)
     lister.build()
     order = grid.order.to_numpy()
     assert sorted(order) == list(range(n))  # a permutation
-    pos.from_numpy(x[order])
+    pos.from_numpy((x if moved is None else moved)[order])
     lister.list_all()
     count, ids = lister.count.to_numpy(), lister.ids.to_numpy()
     sets = [None] * n
@@ -63,7 +64,7 @@ def brute_force(x, lo, hi, periodic, support):
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("periodic", ["none", "one", "all"])
-@pytest.mark.parametrize("width", [1.0, 0.4])  # 0.4: three supports, the narrowest periodic box (6 cells)
+@pytest.mark.parametrize("width", [1.0, 0.33])  # 0.33: 2.5 supports, the narrowest periodic box (5 cells)
 def test_cell_list_equals_brute_force(taichi_cpu, dim, periodic, width):
     rng = np.random.default_rng(7 + dim)
     n = 900 if dim == 2 else 1500
@@ -87,6 +88,24 @@ def test_sort_groups_cells_and_is_deterministic(taichi_cpu):
     assert np.array_equal(order_a, order_b)
 
 
-def test_periodic_axis_needs_three_cells(taichi_cpu):
-    with pytest.raises(ValueError, match="at least 3 kernel supports"):
-        CellGrid(10, 2, [0, 0], [0.25, 1.0], [True, False], 0.1)
+@pytest.mark.parametrize("dim", [2, 3])
+def test_lists_hold_after_moves_within_the_margin(taichi_cpu, dim):
+    # the density pass at x^(n+1/2) searches the lists of x^n: a particle that moved up to the margin since the
+    # sort is still found by every neighbour within the support (moves of 3 margins lose pairs)
+    rng = np.random.default_rng(11 + dim)
+    n, support = (900, 0.13) if dim == 2 else (1500, 0.2)
+    lo, hi = np.zeros(dim), np.array([1.0, 0.8, 0.6][:dim])
+    flags = [True] + [False] * (dim - 1)
+    x = lo + 0.05 + rng.random((n, dim)) * (hi - lo - 0.1)
+    grid = CellGrid(n, dim, lo, hi, flags, support, 0.1 * support)
+    step = rng.normal(size=(n, dim))
+    moved = x + 0.999 * grid.margin * step / np.linalg.norm(step, axis=1, keepdims=True)
+    moved[:, 0] = lo[0] + (moved[:, 0] - lo[0]) % (hi[0] - lo[0])
+    found, _, _ = cell_list_neighbors(x, lo, hi, flags, support, 0.1 * support, moved)
+    assert grid.margin >= 0.1 * support
+    assert found == brute_force(moved, lo, hi, flags, support)
+
+
+def test_periodic_axis_needs_five_cells(taichi_cpu):
+    with pytest.raises(ValueError, match="at least 2.5 times the kernel support"):
+        CellGrid(10, 2, [0, 0], [0.24, 1.0], [True, False], 0.1)

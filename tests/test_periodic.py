@@ -86,8 +86,8 @@ def test_result_does_not_depend_on_particle_numbering():
 def test_time_integration_is_second_order():
     # inviscid Taylor-Green to t = 0.1 at dt = 2e-3, 1e-3, 5e-4 (f64; no shifting: a shift per step is not a
     # term of the equations in time): the difference between successive runs falls by 2^2 = 4 as dt halves
-    # (measured 3.89 in position, 3.88 in velocity, 4.47 in density). The viscous terms see v^(n+1/2) at x^(n+1),
-    # which is first order in their part of the error
+    # (measured 4.00 in position, velocity and density; 3.9, 3.9, 4.5 with the trapezoidal density update before).
+    # The viscous terms see v^(n+1/2) at x^(n+1), which is first order in their part of the error
     runs = []
     for k in range(3):
         dt = 2e-3 / 2**k
@@ -110,4 +110,4 @@ def test_time_integration_is_second_order():
                          np.abs(a["rho"] - b["rho"][match]).max()])
 
     ratio = difference(runs[0], runs[1]) / difference(runs[1], runs[2])
-    assert np.all((3.5 < ratio) & (ratio < 4.8)), ratio
+    assert np.all((3.8 < ratio) & (ratio < 4.2)), ratio

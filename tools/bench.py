@@ -177,7 +177,7 @@ def bench(name: str, args):
     bare.count()
     pairs = int(bare.pairs[None])
     bare_s, bare_all = timed(bare.run, max(args.repeats, 5))
-    passes = 3  # two density passes and the force pass (the Antuono gradient rides along the force pass)
+    passes = 2  # the density pass at the midpoint and the force pass (the Antuono gradient rides along the latter)
     out = output_cost(cfg, scene, solver)
     per_sim_s = 1.0 / solver.clock().dt
     share = (out["frame_s"] / cfg.output.frame_interval if cfg.output.frame_interval else 0) + \
