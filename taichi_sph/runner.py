@@ -126,14 +126,14 @@ def color_values(cfg, solver, state, field: str, value_range=None):
 
 
 class LazyState(dict):
-    """The solver's state by name, each field read from the device when first asked for (a probe reads a few)."""
+    """The solver's state by name, read from the device when first asked for (most diagnostics rows need none)."""
 
     def __init__(self, solver):
         super().__init__()
-        self.fields = dict(solver.saved)
+        self.solver = solver
 
     def __missing__(self, name):
-        self[name] = self.fields[name].to_numpy()
+        self.update(self.solver.arrays())
         return self[name]
 
 

@@ -140,8 +140,7 @@ class Solver:
         self.dt_fixed = ti.field(dtype, ())  # time.dt (a value, not a constant: no recompile per dt)
         self.step_count = ti.field(ti.i32, ())
         self.lands = ti.field(ti.i32, ())  # 1: this step lands on t_stop
-        self.row_out = ti.field(real, len(ROW))  # what diagnostics() and clock() read back, by ROW and COUNTS
-        self.counts_out = ti.field(ti.i32, len(COUNTS))
+        self.first_bad = ti.field(ti.i32, ())  # 4 k + quantity of the first non-finite particle k, else 4 n
         # the renormalised density gradient (Antuono delta-SPH) rides along the force pass: one traversal less
         self.fused_gradient = self.diffusion is not None and self.diffusion.renormalised
         extra = dict(L=ti.types.matrix(cfg.dim, cfg.dim, dtype), g=ti.types.vector(cfg.dim, dtype)) \
@@ -167,10 +166,22 @@ class Solver:
             ((("grad_rho", self.diffusion.grad_rho),) if self.fused_gradient else ())
         self._copies = tuple(self.p._like(f) for _, f in self.saved)
         self._copy_clock = None
+        self._sources = (tuple(f for _, f in self.saved), self._copies)
+        # the saved real fields as columns of one table: one transfer kernel for the whole state (a to_numpy or
+        # from_numpy is a kernel compiled per field)
+        self._columns, width = [], 0
+        for name, f in self.saved:
+            if name != "kind":
+                size = f.n if isinstance(f, ti.MatrixField) else 0  # 0: a scalar field
+                self._columns.append((name, width, size))
+                width += max(size, 1)
+        self._width = width
+        self._layout = tuple(next(((col, size) for n, col, size in self._columns if n == name), (0, -1))
+                             for name, _ in self.saved)  # per saved field: first column and width (-1: kind)
         self.phases = self._phases()
         # every field above exists before the first kernel runs (this load): fields made later live in another
         # SNode tree, and a pair loop reading one of those ran 1.6x slower (the Antuono gradient: 25.6 -> 16.5 ms)
-        self.p.load(scene.state())
+        self._put(scene.state())
         if self.has_fixed_dt:
             self.dt_fixed[None] = tc.dt
         # the rates of the loaded state: two steps with dt = 0 (the first builds the cell lists and the
@@ -429,18 +440,18 @@ class Solver:
         return dt, limit
 
     @ti.func
-    def _write_clock(self):
+    def _write_clock(self, row: ti.template(), counts: ti.template()):
         dt, limit = self._rule()
-        self.counts_out[ti.static(COUNTS.index("step"))] = self.step_count[None]
-        self.counts_out[ti.static(COUNTS.index("limit"))] = limit
-        self.counts_out[ti.static(COUNTS.index("reached"))] = ti.cast(self.time.get() >= self.t_stop[None], ti.i32)
-        self.row_out[ti.static(ROW.index("t"))] = self.time.get()
-        self.row_out[ti.static(ROW.index("dt"))] = dt
-        self.row_out[ti.static(ROW.index("dt0"))] = self.dt_first[None]
+        counts[ti.static(COUNTS.index("step"))] = self.step_count[None]
+        counts[ti.static(COUNTS.index("limit"))] = limit
+        counts[ti.static(COUNTS.index("reached"))] = ti.cast(self.time.get() >= self.t_stop[None], ti.i32)
+        row[ti.static(ROW.index("t"))] = self.time.get()
+        row[ti.static(ROW.index("dt"))] = dt
+        row[ti.static(ROW.index("dt0"))] = self.dt_first[None]
 
     @ti.kernel
-    def _read_clock(self):
-        self._write_clock()
+    def _read_clock(self, row: ti.types.ndarray(), counts: ti.types.ndarray()):
+        self._write_clock(row, counts)
 
     def _clock_from(self, row, counts) -> Clock:
         return Clock(t=float(row[ROW.index("t")]), reached=bool(counts[COUNTS.index("reached")]),
@@ -450,8 +461,14 @@ class Solver:
 
     def clock(self) -> Clock:
         """t, steps, the rule's dt at the current state and its limit, the first step's dt."""
-        self._read_clock()
-        return self._clock_from(self.row_out.to_numpy(), self.counts_out.to_numpy())
+        row, counts = self._outputs()
+        self._read_clock(row, counts)
+        return self._clock_from(row, counts)
+
+    def _outputs(self):
+        """Host arrays the read-back kernels write into (by ROW and COUNTS)."""
+        return np.zeros(len(ROW), np.float64 if self.real_sum == ti.f64 else np.float32), \
+            np.zeros(len(COUNTS), np.int32)
 
     @property
     def t(self) -> float:
@@ -507,12 +524,12 @@ class Solver:
         return ok
 
     @ti.kernel
-    def _reduce(self):
-        """The diagnostics sums and the clock into row_out and counts_out, with the health flags: the first
+    def _reduce(self, row: ti.types.ndarray(), counts: ti.types.ndarray()):
+        """The diagnostics sums and the clock into row and counts, with the health flags: the first
         non-finite particle, escapes from the domain, wall crossings."""
         for k in ti.static(range(len(SUMS))):
             self.sums[k] = 0.0
-        self.counts_out[ti.static(COUNTS.index("bad"))] = 4 * self.p.n
+        self.first_bad[None] = 4 * self.p.n
         for i in self.p.pos:
             quantity = -1
             if not self._finite(self.p.rho[i]):
@@ -522,7 +539,7 @@ class Solver:
             if not self._finite_vector(self.p.pos[i]):
                 quantity = 0
             if quantity >= 0:
-                ti.atomic_min(self.counts_out[ti.static(COUNTS.index("bad"))], 4 * i + quantity)
+                ti.atomic_min(self.first_bad[None], 4 * i + quantity)
             if self.p.kind[i] == FLUID:
                 m = ti.cast(self.p.mass[i], self.real_sum)
                 v = ti.cast(self.p.vel[i], self.real_sum)
@@ -536,23 +553,24 @@ class Solver:
                 _raise(self.sums, ti.static(SUMS.index("max_density_deviation")),
                        ti.abs(rho - self.eos.rho0) / self.eos.rho0)
         for k in ti.static(range(len(SUMS))):
-            self.row_out[ti.static(ROW.index(SUMS[k]))] = self.sums[k]
-        self.row_out[ti.static(ROW.index("dissipation_power"))] = self.power[None]
-        self.row_out[ti.static(ROW.index("dissipated"))] = self.dissipated.get()
-        self.row_out[ti.static(ROW.index("diffused"))] = self.diffused.get()
-        self.row_out[ti.static(ROW.index("wall_energy"))] = 0.0
+            row[ti.static(ROW.index(SUMS[k]))] = self.sums[k]
+        row[ti.static(ROW.index("dissipation_power"))] = self.power[None]
+        row[ti.static(ROW.index("dissipated"))] = self.dissipated.get()
+        row[ti.static(ROW.index("diffused"))] = self.diffused.get()
+        row[ti.static(ROW.index("wall_energy"))] = 0.0
         if ti.static(self.has_repulsion):
-            self.row_out[ti.static(ROW.index("wall_energy"))] = self.repulsion.energy[None]
-        self.row_out[ti.static(ROW.index("deepest"))] = 0.0
+            row[ti.static(ROW.index("wall_energy"))] = self.repulsion.energy[None]
+        row[ti.static(ROW.index("deepest"))] = 0.0
         if ti.static(self.check_crossing):
-            self.row_out[ti.static(ROW.index("deepest"))] = self.crossing.deepest[None]
-        self.counts_out[ti.static(COUNTS.index("escaped"))] = self.grid.escaped[None]
-        self._write_clock()
+            row[ti.static(ROW.index("deepest"))] = self.crossing.deepest[None]
+        counts[ti.static(COUNTS.index("escaped"))] = self.grid.escaped[None]
+        counts[ti.static(COUNTS.index("bad"))] = self.first_bad[None]
+        self._write_clock(row, counts)
 
     def diagnostics(self) -> dict:
         """The diagnostics row, by name; the health flags read with it are kept for ``health``."""
-        self._reduce()
-        values, counts = self.row_out.to_numpy(), self.counts_out.to_numpy()
+        values, counts = self._outputs()
+        self._reduce(values, counts)
         got = {name: float(values[k]) for k, name in enumerate(ROW)}
         self._flags = {"bad": int(counts[COUNTS.index("bad")]), "escaped": int(counts[COUNTS.index("escaped")]),
                        "deepest": got["deepest"]}
@@ -574,34 +592,75 @@ class Solver:
                         diffused_comp=self.diffused.save()[1])
         return data
 
-    def checkpoint(self) -> dict:
-        """Everything the next step reads: the state, its rates and the clocks (a resume is bit for bit)."""
-        return {**{name: f.to_numpy() for name, f in self.saved}, **self._clock_state()}
-
     @ti.kernel
-    def _copy(self, forward: ti.template()):
+    def _transfer(self, table: ti.types.ndarray(), kinds: ti.types.ndarray(), source: ti.template(),
+                  out: ti.template()):
+        """table (n x columns) and kinds <- the saved fields (source 0) or their copies (1), or -> (out False)."""
         for i in self.p.pos:
             for m in ti.static(range(len(self.saved))):
-                if ti.static(forward):
-                    self._copies[m][i] = self.saved[m][1][i]
+                f = ti.static(self._sources[source][m])
+                col, size = ti.static(self._layout[m][0], self._layout[m][1])
+                if ti.static(size < 0):
+                    if ti.static(out):
+                        kinds[i] = f[i]
+                    else:
+                        f[i] = kinds[i]
                 else:
-                    self.saved[m][1][i] = self._copies[m][i]
+                    if ti.static(size == 0):
+                        if ti.static(out):
+                            table[i, col] = f[i]
+                        else:
+                            f[i] = table[i, col]
+                    else:
+                        for c in ti.static(range(size)):
+                            if ti.static(out):
+                                table[i, col + c] = f[i][c]
+                            else:
+                                f[i][c] = table[i, col + c]
+
+    def _get(self, source: int) -> dict:
+        table, kinds = np.zeros((self.p.n, self._width), self.p.real), np.zeros(self.p.n, np.int8)
+        self._transfer(table, kinds, source, True)
+        data = {"kind": kinds}
+        for name, col, size in self._columns:
+            data[name] = np.ascontiguousarray(table[:, col] if size == 0 else table[:, col:col + size])
+        return data
+
+    def _put(self, data: dict) -> None:
+        """Load the saved fields from data (fields it lacks are set to 0)."""
+        table = np.zeros((self.p.n, self._width), self.p.real)
+        for name, col, size in self._columns:
+            if name in data:
+                table[:, col:col + max(size, 1)] = np.asarray(data[name]).reshape(self.p.n, -1)
+        self._transfer(table, np.asarray(data["kind"], np.int8), 0, False)
+
+    def checkpoint(self) -> dict:
+        """Everything the next step reads: the state, its rates and the clocks (a resume is bit for bit)."""
+        return {**self.arrays(), **self._clock_state()}
+
+    def arrays(self) -> dict:
+        """The saved fields (state and rates) as numpy arrays, by name."""
+        return self._get(0)
+
+    @ti.kernel
+    def _copy(self):
+        for i in self.p.pos:
+            for m in ti.static(range(len(self.saved))):
+                self._copies[m][i] = self.saved[m][1][i]
 
     def keep_good(self) -> None:
         """Copy the state on the device: the last good state, written out if the run fails later."""
-        self._copy(True)
+        self._copy()
         self._copy_clock = self._clock_state()
 
     def last_good(self):
         """The state kept by ``keep_good`` (as ``checkpoint`` gives it), or None."""
         if self._copy_clock is None:
             return None
-        return {**{name: c.to_numpy() for (name, _), c in zip(self.saved, self._copies)}, **self._copy_clock}
+        return {**self._get(1), **self._copy_clock}
 
     def restore(self, data: dict) -> None:
-        for name, f in self.saved:
-            if name in data:
-                f.from_numpy(np.asarray(data[name], dtype=np.int8 if name == "kind" else self.p.real))
+        self._put(data)
         self.time.load(float(data["t"]), float(data.get("t_comp", 0.0)))
         self.dissipated.load(float(data["dissipated"]), float(data.get("dissipated_comp", 0.0)))
         self.diffused.load(float(data["diffused"]), float(data.get("diffused_comp", 0.0)))
