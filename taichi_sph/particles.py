@@ -23,16 +23,17 @@ class Particles:
         self.acc = ti.Vector.field(dim, dtype, n)
         self.drho = ti.field(dtype, n)
         self._moved = tuple(getattr(self, name) for name in STATE)  # the fields every reorder permutes
-        self._buffers = tuple(self._like(f) for f in self._moved)
+        self._buffers = tuple(self.like(f) for f in self._moved)
 
-    def _like(self, f):
+    def like(self, f):
+        """A new per-particle field of the same type as f."""
         return ti.Vector.field(f.n, f.dtype, self.n) if isinstance(f, ti.MatrixField) else ti.field(f.dtype, self.n)
 
     def carry(self, fields) -> None:
         """Per-particle fields (values kept from one step to the next) that ride along every reorder with the
         state; call before the first kernel runs, so that their buffers share the first SNode tree."""
         self._moved += tuple(fields)
-        self._buffers += tuple(self._like(f) for f in fields)
+        self._buffers += tuple(self.like(f) for f in fields)
 
     @ti.func
     def reorder(self, order: ti.template()):
@@ -49,11 +50,3 @@ class Particles:
     def real(self):
         """The numpy dtype of the real-valued fields."""
         return np.float64 if self.dtype == ti.f64 else np.float32
-
-    def load(self, state: dict) -> None:
-        for name in STATE:
-            getattr(self, name).from_numpy(np.asarray(state[name], dtype=np.int8 if name == "kind" else self.real))
-
-    def state(self) -> dict:
-        return {name: getattr(self, name).to_numpy() for name in STATE}
-

@@ -375,7 +375,7 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
     out = folder / f"frames_{field}"
     for k, path in enumerate(snaps):
         solver.restore(dict(np.load(path)))
-        values, unit, vrange = color_values(cfg, solver, solver.p.state(), field, value_range)
+        values, unit, vrange = color_values(cfg, solver, solver.arrays(), field, value_range)
         if k == 0:
             write_legend(out, field, unit, vrange, renderer.backend)
             value_range = vrange  # one range for the whole sequence

@@ -8,7 +8,7 @@ Equations (PHYSICS.md), for fluid particle a:
 The conjugate form is the energy conjugate of this continuity form: the pressure work equals minus the change of
 stored energy pair by pair, so E_kin + E_pot + E_int (+ E_wall of the wall repulsion) minus the viscous and
 diffusive work is conserved by the semi-discrete equations and the budget closes at the integrator's order
-(Taylor-Green: 3.4e-4, 8.3e-5, 2.1e-5 as dt halves). The symmetric form leaves an O(Mach^2) imbalance (0.5 % of
+(Taylor-Green: 1.7e-4, 3.6e-5, 5.9e-6 as dt halves). The symmetric form leaves an O(Mach^2) imbalance (0.5 % of
 the kinetic energy, at any dt) but holds fluid off walls better (with the conjugate form a near-inviscid dam
 break at a/dx = 20 lost a particle through the far wall at t = 0.47 s, before the wall repulsion existed).
 Integrator: kick-drift-kick leapfrog with the density advanced by the midpoint rule, second order in dt and
@@ -164,7 +164,7 @@ class Solver:
         self.saved = (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho), ("mass", self.p.mass),
                       ("kind", self.p.kind), ("acc", self.p.acc), ("drho", self.p.drho)) + \
             ((("grad_rho", self.diffusion.grad_rho),) if self.fused_gradient else ())
-        self._copies = tuple(self.p._like(f) for _, f in self.saved)
+        self._copies = tuple(self.p.like(f) for _, f in self.saved)
         self._copy_clock = None
         self._sources = (tuple(f for _, f in self.saved), self._copies)
         # the saved real fields as columns of one table: one transfer kernel for the whole state (a to_numpy or
@@ -473,10 +473,6 @@ class Solver:
     @property
     def t(self) -> float:
         return self.clock().t
-
-    @property
-    def steps(self) -> int:
-        return self.clock().steps
 
     # ------------------------------------------------------------ derived fields
     @ti.func

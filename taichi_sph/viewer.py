@@ -110,7 +110,7 @@ class Viewer:
                     return
             if not self.paused:
                 self._advance()
-            state = self.solver.p.state()
+            state = self.solver.arrays()
             values, _, vrange = color_values(self.cfg, self.solver, state, self.field,
                                              self.cfg.output.color_range if self.field == self.cfg.output.color_by
                                              else None)

@@ -48,7 +48,7 @@ def test_scene_pays_only_for_its_features():
 def test_energy_budget_closes_at_the_integrator_order(tmp_path):
     # closed periodic box (no walls, no inflow, no shifting): E_kin + E_pot + E_int - viscous work is conserved
     # by the semi-discrete equations with the conjugate pressure gradient, so its drift falls like dt^2
-    # (measured 3.4e-4, 8.3e-5, 2.1e-5; the symmetric form stalls at 5e-3 at every dt)
+    # (measured 1.7e-4, 3.6e-5, 5.9e-6 at cfl 0.4, 0.2, 0.1; the symmetric form stalls at 5e-3 at every dt)
     closure = []
     for cfl in (0.4, 0.2):
         m = run_case("taylor_green", tmp_path / f"cfl{cfl}", "params.nx=30", "time.end=0.5", "shifting.type=none",
@@ -73,7 +73,7 @@ def test_result_does_not_depend_on_particle_numbering():
         solver = Solver(cfg, s)
         for _ in range(40):  # particles move about 2 dx: many change cells
             solver.step()
-        states.append(solver.p.state())
+        states.append(solver.arrays())
     a, b = states
     d = a["pos"][:, None, :] - b["pos"][None, :, :]
     d -= np.round(d / cfg.params["L"]) * cfg.params["L"]

@@ -22,7 +22,7 @@ def test_depth_inside_wall_material():
     _, solver = make_solver(cfg)
     H, dx = cfg.params["H"], cfg.dx
     pad = 4 * dx  # Wendland C2 at h = 2 dx: four wall rows
-    state = solver.p.state()
+    state = solver.arrays()
     fluid = np.flatnonzero(state["kind"] == FLUID)
     probe = fluid[0]
 
@@ -68,7 +68,7 @@ def test_coincident_particles_give_finite_forces(case, partner):
     overrides = {"taylor_green": ["params.nx=20"], "dam_break": ["params.a_over_dx=10"]}[case]
     cfg = config.load(CASES / f"{case}.yaml", overrides + ["viscosity={model: monaghan_gingold, nu: 1.0e-6}"])
     _, solver = make_solver(cfg)
-    state = solver.p.state()
+    state = solver.arrays()
     pos = state["pos"].copy()
     kind = state["kind"]
     fluid = np.flatnonzero(kind == FLUID)

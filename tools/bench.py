@@ -208,7 +208,7 @@ def output_cost(cfg, scene, solver) -> dict:
                                  cfg.output.renderer)
 
         def frame():
-            state = solver.p.state()
+            state = solver.arrays()
             values, _, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
             renderer.render(solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png")
 
