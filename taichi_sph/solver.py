@@ -45,6 +45,7 @@ from .shifting import Shifting
 from .viscosity import REGISTRY, Context
 from .viscosity import bulk as bulk_term
 from .running import Running
+from .saved import SavedState
 from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
@@ -161,27 +162,15 @@ class Solver:
                      ((self.p.acc,) if self.shifting is not None else ()))
         self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
-        self.saved = (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho), ("mass", self.p.mass),
-                      ("kind", self.p.kind), ("acc", self.p.acc), ("drho", self.p.drho)) + \
-            ((("grad_rho", self.diffusion.grad_rho),) if self.fused_gradient else ())
-        self._copies = tuple(self.p.like(f) for _, f in self.saved)
-        self._copy_clock = None
-        self._sources = (tuple(f for _, f in self.saved), self._copies)
-        # the saved real fields as columns of one table: one transfer kernel for the whole state (a to_numpy or
-        # from_numpy is a kernel compiled per field)
-        self._columns, width = [], 0
-        for name, f in self.saved:
-            if name != "kind":
-                size = f.n if isinstance(f, ti.MatrixField) else 0  # 0: a scalar field
-                self._columns.append((name, width, size))
-                width += max(size, 1)
-        self._width = width
-        self._layout = tuple(next(((col, size) for n, col, size in self._columns if n == name), (0, -1))
-                             for name, _ in self.saved)  # per saved field: first column and width (-1: kind)
+        self.state = SavedState(self.p, (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho),
+                                         ("mass", self.p.mass), ("kind", self.p.kind), ("acc", self.p.acc),
+                                         ("drho", self.p.drho)) +
+                                ((("grad_rho", self.diffusion.grad_rho),) if self.fused_gradient else ()))
+        self._kept_clock = None  # the clocks of the state kept on the device
         self.phases = self._phases()
         # every field above exists before the first kernel runs (this load): fields made later live in another
         # SNode tree, and a pair loop reading one of those ran 1.6x slower (the Antuono gradient: 25.6 -> 16.5 ms)
-        self._put(scene.state())
+        self.state.put(scene.state())
         if self.has_fixed_dt:
             self.dt_fixed[None] = tc.dt
         # the rates of the loaded state: two steps with dt = 0 (the first builds the cell lists and the
@@ -588,75 +577,27 @@ class Solver:
                         diffused_comp=self.diffused.save()[1])
         return data
 
-    @ti.kernel
-    def _transfer(self, table: ti.types.ndarray(), kinds: ti.types.ndarray(), source: ti.template(),
-                  out: ti.template()):
-        """table (n x columns) and kinds <- the saved fields (source 0) or their copies (1), or -> (out False)."""
-        for i in self.p.pos:
-            for m in ti.static(range(len(self.saved))):
-                f = ti.static(self._sources[source][m])
-                col, size = ti.static(self._layout[m][0], self._layout[m][1])
-                if ti.static(size < 0):
-                    if ti.static(out):
-                        kinds[i] = f[i]
-                    else:
-                        f[i] = kinds[i]
-                else:
-                    if ti.static(size == 0):
-                        if ti.static(out):
-                            table[i, col] = f[i]
-                        else:
-                            f[i] = table[i, col]
-                    else:
-                        for c in ti.static(range(size)):
-                            if ti.static(out):
-                                table[i, col + c] = f[i][c]
-                            else:
-                                f[i][c] = table[i, col + c]
-
-    def _get(self, source: int) -> dict:
-        table, kinds = np.zeros((self.p.n, self._width), self.p.real), np.zeros(self.p.n, np.int8)
-        self._transfer(table, kinds, source, True)
-        data = {"kind": kinds}
-        for name, col, size in self._columns:
-            data[name] = np.ascontiguousarray(table[:, col] if size == 0 else table[:, col:col + size])
-        return data
-
-    def _put(self, data: dict) -> None:
-        """Load the saved fields from data (fields it lacks are set to 0)."""
-        table = np.zeros((self.p.n, self._width), self.p.real)
-        for name, col, size in self._columns:
-            if name in data:
-                table[:, col:col + max(size, 1)] = np.asarray(data[name]).reshape(self.p.n, -1)
-        self._transfer(table, np.asarray(data["kind"], np.int8), 0, False)
-
     def checkpoint(self) -> dict:
         """Everything the next step reads: the state, its rates and the clocks (a resume is bit for bit)."""
         return {**self.arrays(), **self._clock_state()}
 
     def arrays(self) -> dict:
         """The saved fields (state and rates) as numpy arrays, by name."""
-        return self._get(0)
-
-    @ti.kernel
-    def _copy(self):
-        for i in self.p.pos:
-            for m in ti.static(range(len(self.saved))):
-                self._copies[m][i] = self.saved[m][1][i]
+        return self.state.get()
 
     def keep_good(self) -> None:
         """Copy the state on the device: the last good state, written out if the run fails later."""
-        self._copy()
-        self._copy_clock = self._clock_state()
+        self.state.keep()
+        self._kept_clock = self._clock_state()
 
     def last_good(self):
         """The state kept by ``keep_good`` (as ``checkpoint`` gives it), or None."""
-        if self._copy_clock is None:
+        if self._kept_clock is None:
             return None
-        return {**self._get(1), **self._copy_clock}
+        return {**self.state.get(copy=True), **self._kept_clock}
 
     def restore(self, data: dict) -> None:
-        self._put(data)
+        self.state.put(data)
         self.time.load(float(data["t"]), float(data.get("t_comp", 0.0)))
         self.dissipated.load(float(data["dissipated"]), float(data.get("dissipated_comp", 0.0)))
         self.diffused.load(float(data["diffused"]), float(data.get("diffused_comp", 0.0)))
