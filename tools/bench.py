@@ -106,8 +106,8 @@ def field_bytes(obj) -> int:
 
 
 class HostTraffic:
-    """Counts, while active, the Taichi kernels launched from Python and the host reads (field to_numpy, a field
-    element read from Python, ti.sync): what a step costs beyond its device work."""
+    """Counts, while active, the Taichi kernels launched from Python and the host reads (a kernel's return value,
+    field to_numpy, a field element read from Python, ti.sync): what a step costs beyond its device work."""
 
     def __init__(self):
         kernel, fields = sys.modules["taichi.lang.kernel_impl"].Kernel, sys.modules["taichi.lang.field"]
@@ -129,6 +129,8 @@ class HostTraffic:
         def counted(*args, **kwargs):
             if self.depth == 0:  # a read's own kernels are part of the read
                 self.counts[what] += 1
+                if what == "launches" and args[0].return_type:  # the host waits for the value
+                    self.counts["reads"] += 1
             self.depth += 1
             try:
                 return call(*args, **kwargs)
