@@ -33,6 +33,9 @@ def test_interrupted_and_resumed_run_matches_the_uninterrupted_one(tmp_path):
         assert len(list((tmp_path / folder / "frames").glob("frame_*.png"))) == whole.metrics["frames"]
     da, db = read_csv(tmp_path / "whole" / "diagnostics.csv"), read_csv(tmp_path / "part" / "diagnostics.csv")
     assert np.array_equal(da["step"], db["step"]) and np.allclose(da["kinetic"], db["kinetic"], rtol=1e-12)
+    # steps land on the output times: every snapshot is taken at a multiple of its interval, exactly
+    times = [float(np.load(p)["t"]) for p in sorted((tmp_path / "whole" / "snapshots").glob("snap_*.npz"))]
+    assert times == [k * cfg.output.snapshot_interval for k in range(len(times))] and len(times) == 3
     fa, fb = read_csv(tmp_path / "whole" / "front.csv"), read_csv(tmp_path / "part" / "front.csv")
     assert np.array_equal(fa["Z"], fb["Z"])
     assert rest.metrics["front_error_mean"] == whole.metrics["front_error_mean"]

@@ -77,3 +77,33 @@ def test_coincident_particles_give_finite_forces(case, partner):
     solver.p.pos.from_numpy(pos)
     run_phase(solver, solver._forces)
     assert np.isfinite(solver.p.acc.to_numpy()).all()
+
+
+@pytest.mark.parametrize("name, value, precision", [("vel", np.nan, "f32"), ("pos", np.inf, "f32"),
+                                                     ("rho", -np.inf, "f32"), ("vel", np.nan, "f64")])
+def test_non_finite_state_is_found_on_the_device(name, value, precision):
+    # the check reads the exponent bits in the diagnostics kernel (fast-math code may assume NaN away)
+    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", f"precision={precision}"])
+    _, solver = make_solver(cfg)
+    solver.diagnostics()
+    assert solver.health() is None
+    state = solver.arrays()
+    k = int(np.flatnonzero(state["kind"] == FLUID)[7])
+    bad = state[name].copy()
+    bad[k] = value
+    getattr(solver.p, name).from_numpy(bad)
+    solver.diagnostics()
+    assert solver.health().startswith(f"{name} of particle {k} is not finite")
+
+
+def test_particle_leaving_the_domain_is_found_on_the_device():
+    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
+    _, solver = make_solver(cfg)
+    state = solver.arrays()
+    k = int(np.flatnonzero(state["kind"] == FLUID)[3])
+    pos = state["pos"].copy()
+    pos[k] = [0.1, 100.0]  # far above the open tank, inside no wall
+    solver.p.pos.from_numpy(pos)
+    solver.step()  # the sort of the step sees it
+    solver.diagnostics()
+    assert "left the domain" in solver.health()
