@@ -14,42 +14,42 @@ from .particles import FLUID
 
 @ti.data_oriented
 class Shifting:
+    """The pair sums ride along the force pass (same positions and densities: the shift comes after the last
+    kick); the shift itself is one loop after it, when max |v| of the new velocities is known."""
+
     def __init__(self, R: float, n: int, cfl: float, c0: float, dx: float, particles, grid, kernel):
         self.R, self.n, self.cfl, self.c0, self.dx = R, n, cfl, c0, dx
         self.p, self.grid, self.kernel = particles, grid, kernel
-        self.w_dx = None  # W(dx), set once the kernel can be evaluated
-        self.shift = ti.Vector.field(particles.dim, particles.dtype, particles.n)
-        self.Sums = ti.types.struct(g=ti.types.vector(particles.dim, particles.dtype), w=particles.dtype)
+        # sum_j [1 + R (W_ij / W(dx))^n] grad_i W_ij V_j of a particle with a full support, else 0
+        self.gradient = ti.Vector.field(particles.dim, particles.dtype, particles.n)
+
+    def accumulator(self) -> dict:
+        """Members of the force pass's accumulator: the gradient sum and w = sum_j V_j W_ij."""
+        return dict(shift_g=ti.types.vector(self.p.dim, self.p.dtype), shift_w=self.p.dtype)
 
     @ti.func
-    def _terms(self, i, j, dr, r, acc: ti.template()):
-        vol = self.p.mass[j] / self.p.rho[j]
+    def pair(self, r, grad, volume, acc: ti.template()):
+        """Add neighbour j: grad = grad_i W_ij, volume = V_j."""
         w = self.kernel.W(r)
-        acc.g += (1.0 + self.R * (w / self.kernel.W(self.dx)) ** self.n) * self.kernel.grad(dr, r) * vol
-        acc.w += w * vol
+        acc.shift_g += (1.0 + self.R * (w / self.kernel.W(self.dx)) ** self.n) * grad * volume
+        acc.shift_w += w * volume
 
     @ti.func
-    def _compute(self, scale):
-        for i in self.p.pos:
-            self.shift[i] = self.p.pos[i] * 0.0
-            if self.p.kind[i] == FLUID:
-                acc = self.Sums(g=self.p.pos[i] * 0.0, w=self.kernel.W(0.0) * self.p.mass[i] / self.p.rho[i])
-                self.grid.for_each_neighbor(i, self.p.pos, self._terms, acc)
-                if acc.w >= 0.95:
-                    d = -scale * acc.g
-                    length = d.norm()
-                    if length > 0.25 * self.dx:
-                        d *= 0.25 * self.dx / length
-                    self.shift[i] = d
-
-    @ti.func
-    def _move(self):
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                self.p.pos[i] = self.grid.wrap(self.p.pos[i] + self.shift[i])
+    def store(self, i, volume_i, acc: ti.template()):
+        """Keep particle i's gradient sum for the shift, or 0 near a free surface (sum_j V_j W_ij < 0.95, with
+        its own W(0) V_i)."""
+        g = acc.shift_g * 0.0
+        if acc.shift_w + self.kernel.W(0.0) * volume_i >= 0.95:
+            g = acc.shift_g
+        self.gradient[i] = g
 
     @ti.func
     def apply(self, max_speed):
-        """Shift by the rule above (max_speed = 0: no shift); loops of the calling kernel."""
-        self._compute(self.cfl * (max_speed / self.c0) * (2.0 * self.kernel.h) ** 2)
-        self._move()
+        """Shift every fluid particle by the rule above (max_speed = 0: no shift); a loop of the calling kernel."""
+        for i in self.p.pos:
+            if self.p.kind[i] == FLUID:
+                d = -self.cfl * (max_speed / self.c0) * (2.0 * self.kernel.h) ** 2 * self.gradient[i]
+                length = d.norm()
+                if length > 0.25 * self.dx:
+                    d *= 0.25 * self.dx / length
+                self.p.pos[i] = self.grid.wrap(self.p.pos[i] + d)

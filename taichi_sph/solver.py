@@ -148,6 +148,8 @@ class Solver:
             if self.fused_gradient else {}
         if self.has_repulsion:
             extra["phi"] = dtype
+        if self.has_shifting:
+            extra.update(self.shifting.accumulator())
         # v_i, rho_i: read once per particle; read per pair (LLVM vectorises the continuity pair loop) they were
         # 8-lane gathers, and the density pass took 12.0 instead of 10.2 ms at 1e5 particles
         self.Continuity = ti.types.struct(s=dtype, v_i=ti.types.vector(cfg.dim, dtype), rho_i=dtype,
@@ -208,6 +210,8 @@ class Solver:
         if ti.static(self.has_repulsion):
             if self.p.kind[j] != FLUID:
                 self.repulsion.pair(dr, r, acc)
+        if ti.static(self.has_shifting):
+            self.shifting.pair(r, grad, self.p.mass[j] * inv_rho_j, acc)
         acc.a -= self.p.mass[j] * pair * grad
         if ti.static(self.has_viscosity):
             if self.p.kind[j] == FLUID:
@@ -266,6 +270,8 @@ class Solver:
         self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
         if ti.static(self.fused_gradient):
             self.diffusion.store_gradient(i, acc)
+        if ti.static(self.has_shifting):
+            self.shifting.store(i, self.p.mass[i] * acc.inv_rho_i, acc)
         a = acc.a + acc.visc
         if ti.static(self.has_gravity):
             a += self.gravity.value()
