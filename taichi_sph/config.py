@@ -185,7 +185,8 @@ class CaseConfig:
     description: A[str, "what the case shows"] = ""
     params: A[dict[str, float], "named numbers that other values may use in arithmetic"] = field(default_factory=dict)
     precision: A[Literal["f32", "f64"], "floating-point precision"] = "f32"
-    arch: A[Literal["cpu", "gpu", "cuda", "vulkan", "metal"], "Taichi backend (gpu: the first GPU backend found)"] = "cpu"
+    arch: A[Literal["cpu", "gpu", "cuda", "vulkan", "metal"],
+            "Taichi backend (gpu: the first GPU backend found)"] = "cpu"
     kernel: KernelConfig = field(default_factory=KernelConfig)
     pressure_gradient: A[Literal["symmetric", "conjugate"],
                          "p_a/rho_a^2 + p_b/rho_b^2, or (p_a + p_b)/(rho_a rho_b): the energy-conserving pair"] \

@@ -52,7 +52,7 @@ LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
 ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0")
-COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite particle k, else 4 n
+COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite k, else 4 n
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,8 @@ class Solver:
         self.gravity = BodyForce(g) if g is not None and any(g) else None
         self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
                                 cfg.walls.slip == "no_slip") if scene.n_wall else None
-        self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx, ti.f64 if backend.has_f64() else ti.f32) \
+        self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx,
+                                       ti.f64 if backend.has_f64() else ti.f32) \
             if self.walls is not None and cfg.walls.repulsion > 0 else None
         self.crossing = WallCrossing(self.p, scene.solids, scene.periodic, cfg.stop_if.wall_penetration * cfg.dx) \
             if scene.solids else None
