@@ -178,7 +178,9 @@ def bench(name: str, args):
     bare.run()
     bare.count()
     pairs = int(bare.pairs[None])
-    bare_s, bare_all = timed(bare.run, max(args.repeats, 5))
+    # timed like the step: repeats of args.steps launches back to back
+    bare_s, bare_all = timed(lambda: [bare.run() for _ in range(args.steps)], max(args.repeats, 5))
+    bare_s, bare_all = bare_s / args.steps, [b / args.steps for b in bare_all]
     passes = 2  # the density pass at the midpoint and the force pass (the Antuono gradient rides along the latter)
     out = output_cost(cfg, scene, solver)
     per_sim_s = 1.0 / solver.clock().dt
