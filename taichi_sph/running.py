@@ -31,8 +31,12 @@ class Running:
     def get(self):
         return self.value[None]
 
-    def save(self) -> tuple:
-        return (float(self.value[None]), float(self.comp[None]) if self.comp is not None else 0.0)
+    @ti.func
+    def compensation(self):
+        c = 0.0 * self.value[None]
+        if ti.static(self.compensated):
+            c = self.comp[None]
+        return c
 
     def load(self, value: float, comp: float = 0.0) -> None:
         self.value[None] = value

@@ -51,7 +51,8 @@ from .walls import AdamiWalls, WallCrossing, WallRepulsion
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
-ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0")
+ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0", "t_comp",
+               "dissipated_comp", "diffused_comp")  # *_comp: the compensations of f32 running sums (else 0)
 COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite k, else 4 n
 
 
@@ -441,9 +442,11 @@ class Solver:
         counts[ti.static(COUNTS.index("step"))] = self.step_count[None]
         counts[ti.static(COUNTS.index("limit"))] = limit
         counts[ti.static(COUNTS.index("reached"))] = ti.cast(self.time.get() >= self.t_stop[None], ti.i32)
-        row[ti.static(ROW.index("t"))] = self.time.get()
         row[ti.static(ROW.index("dt"))] = dt
         row[ti.static(ROW.index("dt0"))] = self.dt_first[None]
+        for name, sum_ in ti.static((("t", self.time), ("dissipated", self.dissipated), ("diffused", self.diffused))):
+            row[ti.static(ROW.index(name))] = sum_.get()
+            row[ti.static(ROW.index(name + "_comp"))] = sum_.compensation()
 
     @ti.kernel
     def _read_clock(self, row: ti.types.ndarray(), counts: ti.types.ndarray()):
@@ -547,8 +550,6 @@ class Solver:
         for k in ti.static(range(len(SUMS))):
             row[ti.static(ROW.index(SUMS[k]))] = self.sums[k]
         row[ti.static(ROW.index("dissipation_power"))] = self.power[None]
-        row[ti.static(ROW.index("dissipated"))] = self.dissipated.get()
-        row[ti.static(ROW.index("diffused"))] = self.diffused.get()
         row[ti.static(ROW.index("wall_energy"))] = 0.0
         if ti.static(self.has_repulsion):
             row[ti.static(ROW.index("wall_energy"))] = self.repulsion.energy[None]
@@ -567,6 +568,7 @@ class Solver:
         self._flags = {"bad": int(counts[COUNTS.index("bad")]), "escaped": int(counts[COUNTS.index("escaped")]),
                        "deepest": got["deepest"]}
         self.row_clock = self._clock_from(values, counts)
+        self._row_state = self._state_from(values, counts)
         budget = got["kinetic"] + got["potential"] + got["internal"] + got["wall_energy"] - got["dissipated"] - \
             got["diffused"]
         clock = self.row_clock
@@ -575,14 +577,22 @@ class Solver:
                                        "dissipated", "diffused")},
                 "budget": budget, "max_speed": got["max_speed"], "max_density_deviation": got["max_density_deviation"]}
 
-    def _clock_state(self) -> dict:
-        clock = self.clock()
-        data = {"t": self.time.save()[0], "steps": clock.steps, "dt0": math.nan if clock.dt0 is None else clock.dt0,
-                "dissipated": self.dissipated.save()[0], "diffused": self.diffused.save()[0]}
-        if self.time.comp is not None:  # the compensations of the f32 sums
-            data.update(t_comp=self.time.save()[1], dissipated_comp=self.dissipated.save()[1],
-                        diffused_comp=self.diffused.save()[1])
+    def _state_from(self, row, counts) -> dict:
+        """The clocks and running sums a checkpoint holds, from read-back arrays."""
+        clock = self._clock_from(row, counts)
+        data = {"t": float(row[ROW.index("t")]), "steps": clock.steps,
+                "dt0": math.nan if clock.dt0 is None else clock.dt0}
+        for name in ("dissipated", "diffused"):
+            data[name] = float(row[ROW.index(name)])
+        if self.time.compensated:  # the compensations of the f32 sums
+            data.update({f"{name}_comp": float(row[ROW.index(f"{name}_comp")]) for name in ("t", "dissipated",
+                                                                                          "diffused")})
         return data
+
+    def _clock_state(self) -> dict:
+        row, counts = self._outputs()
+        self._read_clock(row, counts)
+        return self._state_from(row, counts)
 
     def checkpoint(self) -> dict:
         """Everything the next step reads: the state, its rates and the clocks (a resume is bit for bit)."""
@@ -593,9 +603,10 @@ class Solver:
         return self.state.get()
 
     def keep_good(self) -> None:
-        """Copy the state on the device: the last good state, written out if the run fails later."""
+        """Copy the state of the last ``diagnostics`` row on the device: the last good state, written out if the run
+        fails later."""
         self.state.keep()
-        self._kept_clock = self._clock_state()
+        self._kept_clock = self._row_state  # of the diagnostics row just read: no read back
 
     def last_good(self):
         """The state kept by ``keep_good`` (as ``checkpoint`` gives it), or None."""
