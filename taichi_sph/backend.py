@@ -27,7 +27,7 @@ def init(arch: str, precision: str) -> None:
     """ti.init on ``arch``; a backend that is not there, or f64 where the backend has none, is a BackendError."""
     gc.collect()  # a previous run's fields (say, held by a traceback) must go while their runtime still exists
     wanted = ARCHS[arch]
-    for attempt in range(2):
+    for _ in range(2):
         # fast_math off without f64: the compensated sums must not be reassociated
         exact = wanted != ti.gpu and not _has_f64(wanted)
         ti.init(arch=wanted, default_fp=ti.f64 if precision == "f64" else ti.f32, offline_cache=True,

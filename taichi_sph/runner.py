@@ -243,12 +243,13 @@ class Run:
                 t = t_stop if clock.reached else clock.t  # a landing is on t_stop exactly, whatever the precision
                 at_end = t >= cfg.time.end - 1e-12
                 logged_before = first and self.resumed  # the interrupted run wrote this row already
+                state = LazyState(solver)  # one read of the state at most, shared by the probes and a frame
                 if not logged_before and (clock.steps % every == 0 or at_end):
-                    self._diagnose()
+                    self._diagnose(state)
                     if self.error:
                         return "failed"
                 first = False
-                self._outputs(t)
+                self._outputs(t, state)
                 if at_end:
                     return "done"
                 taken = clock.steps - self.steps0
@@ -276,7 +277,7 @@ class Run:
                 signal.signal(sig, handler)
             self.diag.close()
 
-    def _diagnose(self) -> None:
+    def _diagnose(self, state) -> None:
         solver = self.solver
         row = solver.diagnostics()
         self.diag.write(row)
@@ -286,15 +287,13 @@ class Run:
         if self.error:
             return
         solver.keep_good()
-        state = LazyState(solver)
         for probe in self.probes:
             probe.record(row["t"], row, state)
 
-    def _outputs(self, t: float) -> None:
+    def _outputs(self, t: float, state) -> None:
         solver, cfg = self.solver, self.cfg
         if self.renderer is not None and self.frames.due(t):
-            values, unit, vrange = color_values(cfg, solver, LazyState(solver), cfg.output.color_by,
-                                                cfg.output.color_range)
+            values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
             if self.frame_count == 0:
                 write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend)
             self.renderer.render(solver.p.pos, solver.p.kind, values, vrange,
