@@ -4,7 +4,7 @@ description: >
   n^2 = 2; Koshizuka & Oka 1996 with a = 0.146 m). Front position Z = x/a against T = t sqrt(2 g / a) in front.csv.
 params:
   a: 0.146           # column width (m)
-  a_over_dx: 50      # resolution (the default run takes about two minutes on 2 cores)
+  a_over_dx: 50      # resolution (the default run takes about a minute on 2 cores)
 dim: 2
 dx: a / a_over_dx
 kernel: {type: wendland_c2, h_over_dx: 2.0}

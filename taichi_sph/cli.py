@@ -97,6 +97,8 @@ def _run(args) -> int:
 
 def _check(cfg) -> int:
     from .runner import describe, make_solver
+    from .scene import check_memory
+    check_memory(cfg)
     print(config.dump(cfg), end="")
     print("---")
     scene, solver = make_solver(cfg)

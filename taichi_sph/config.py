@@ -222,7 +222,7 @@ def evaluate(expr: str, names: dict[str, float], path: str) -> float:
         if isinstance(node, ast.Expression):
             return ev(node.body)
         if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
-            return node.value
+            return float(node.value)  # float arithmetic: 9**9**9 overflows at once instead of running for ever
         if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
             return _BINOPS[type(node.op)](ev(node.left), ev(node.right))
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
@@ -237,13 +237,18 @@ def evaluate(expr: str, names: dict[str, float], path: str) -> float:
         raise ConfigError(f"{path}: '{expr}' is not a number or an arithmetic expression of params")
 
     try:
-        return float(ev(ast.parse(expr, mode="eval")))
+        value = float(ev(ast.parse(expr, mode="eval")))
     except ConfigError:
         raise
     except SyntaxError:
         raise ConfigError(f"{path}: '{expr}' is not a number or an arithmetic expression of params") from None
-    except (ZeroDivisionError, OverflowError, ValueError) as err:
+    except OverflowError:
+        raise ConfigError(f"{path}: '{expr}' is too large a number") from None
+    except (ZeroDivisionError, ValueError, TypeError) as err:
         raise ConfigError(f"{path}: '{expr}' cannot be evaluated ({err})") from None
+    if not math.isfinite(value):
+        raise ConfigError(f"{path}: '{expr}' is not a finite number (it evaluates to {value})")
+    return value
 
 
 def _suggest(word: str, choices) -> str:
@@ -388,11 +393,23 @@ def apply_override(raw: dict, assignment: str) -> None:
         elif not isinstance(node, dict):
             raise ConfigError(f"--set {key}: '{'.'.join(parts[:depth])}' is not a mapping")
         if last:
+            if parts == ["viscosity", "model"]:
+                _keep_known_params(node, value)
             node[part] = value
         else:
             if isinstance(node, dict) and node.get(part) is None:
                 node[part] = {}
             node = node[part]
+
+
+def _keep_known_params(section: dict, model) -> None:
+    """A model switched by --set keeps the case's viscosity keys that the new model knows (and the bulk term);
+    the old model's own parameters go, so the new one starts from its defaults."""
+    if model == section.get("model") or model not in VISCOSITY_MODELS:
+        return
+    known = {_key(f) for f in dataclasses.fields(VISCOSITY_MODELS[model].Params)} | {"model", "bulk"}
+    for key in [k for k in section if k not in known]:
+        del section[key]
 
 
 def load_raw(path: str | Path) -> dict:
@@ -403,7 +420,11 @@ def _read(path: Path):
     """The raw mapping of a case file and the line of every key path in it."""
     if not path.is_file():
         raise ConfigError(f"{path}: no such case file")
-    text = path.read_text()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as err:
+        raise ConfigError(f"{path}: not a YAML case file (not UTF-8 text: byte {err.start} is "
+                          f"{err.object[err.start:err.start + 1]!r})") from None
     try:
         raw = yaml.safe_load(text)
         node = yaml.compose(text)
@@ -464,8 +485,17 @@ def load(path: str | Path, overrides: list[str] = ()) -> CaseConfig:
     try:
         return from_raw(raw)
     except ConfigError as err:
-        line = None if any(str(err).startswith(o.split("=", 1)[0]) for o in overrides) else _line_of(str(err), lines)
+        where = str(err).split(":", 1)[0].strip()
+        related = [o for o in overrides if _related(o.split("=", 1)[0].strip(), where)]
+        if related:  # the problem comes from the command line, not from a line of the file
+            raise ConfigError(f"{path}: {err} (with --set {', --set '.join(related)})") from None
+        line = _line_of(str(err), lines)
         raise ConfigError(f"{path}:{line}: {err}" if line else f"{path}: {err}") from None
+
+
+def _related(key: str, path: str) -> bool:
+    """One key path lies inside the other (``viscosity`` and ``viscosity.model``)."""
+    return key == path or key.startswith(path + ".") or path.startswith(key + ".")
 
 
 def _extend(path: Path, raw: dict, depth: int = 0) -> dict:
@@ -561,7 +591,9 @@ def validate(cfg: CaseConfig) -> None:
     _positive(cfg.dx, "dx")
     _positive(cfg.fluid.c0, "fluid.c0")
     _positive(cfg.fluid.rho0, "fluid.rho0")
-    _positive(cfg.kernel.h_over_dx, "kernel.h_over_dx")
+    if not cfg.kernel.h_over_dx >= 1.0:
+        raise ConfigError(f"kernel.h_over_dx: expected a number >= 1 (h below dx leaves a particle with almost no "
+                          f"neighbours inside the kernel support), got {cfg.kernel.h_over_dx}")
     _positive(cfg.time.end, "time.end")
     _positive(cfg.time.cfl, "time.cfl")
     if cfg.time.dt is not None:

@@ -14,7 +14,7 @@ from . import config as config_mod
 from . import output
 from .probes import make_probes
 from .render import FrameRenderer, write_legend
-from .scene import build
+from .scene import build, check_memory, estimate_count
 from .solver import Solver
 
 
@@ -190,7 +190,7 @@ class Run:
         if resume_from is not None:
             self._restore(resume_from)
         else:
-            (folder / "config.yaml").write_text(config_mod.dump(cfg))
+            output.write_text(folder / "config.yaml", config_mod.dump(cfg))
         for line in describe(cfg, self.scene, self.solver):
             echo(line)
         echo(f"run folder: {folder}" + (f" (resumed from {resume_from.name}, t = {self.solver.t:.6g})"
@@ -216,7 +216,9 @@ class Run:
         return path
 
     def _restore(self, path: Path) -> None:
-        data = dict(np.load(path))
+        data = output.read_snapshot(path)
+        for log in self.folder.glob("*.csv"):  # rows written after the snapshot are written again from it
+            output.trim_csv(log, float(data["t"]))
         self.solver.restore(data)
         self.frame_count, self.snap_count = int(data["frame_count"]), int(data["snap_count"])
         self.frames.next, self.snaps.next = float(data["next_frame"]), float(data["next_snapshot"])
@@ -234,8 +236,9 @@ class Run:
         handlers = {sig: signal.signal(sig, self._on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
         self.wall0 = time.perf_counter()
         clock = solver.clock()
-        self.steps0, self.t0 = clock.steps, clock.t
+        self.steps0 = clock.steps
         last_progress, every = self.wall0, cfg.output.diagnostics_every
+        since = None  # (wall, t) after the first batch, which pays for compiling the output kernels: the ETA's base
         self.error = None
         first, t_stop = True, None
         try:
@@ -271,7 +274,9 @@ class Run:
                 if now - last_progress >= cfg.output.progress_interval:
                     last_progress = now
                     self.echo(_progress(clock, cfg, len(self.scene.pos), now - self.wall0,
-                                        clock.steps - self.steps0, self.t0))
+                                        clock.steps - self.steps0, since, now))
+                if since is None:
+                    since = (now, clock.t)
         finally:
             for sig, handler in handlers.items():
                 signal.signal(sig, handler)
@@ -345,16 +350,17 @@ class Run:
 
 def run(cfg, out_dir, overwrite: bool = False, echo=print, max_steps: int | None = None) -> RunResult:
     """Run a case into a new run folder (never an existing one, unless overwrite)."""
-    init_taichi(cfg)  # a backend that cannot run the case stops before the folder exists
+    init_taichi(cfg)  # a backend, memory or disk that cannot take the case stops it before the folder exists
+    check_memory(cfg)
+    output.check_space(Path(out_dir), _output_bytes(cfg))
     folder = output.unique_folder(Path(out_dir), overwrite)
-    output.check_space(folder, _output_bytes(cfg))
     job = Run(cfg, folder, echo)
     return job.finish(job.loop(max_steps))
 
 
 def _output_bytes(cfg) -> float:
     """A generous estimate of what a run writes: snapshots of ~100 bytes a particle per dimension, 200 kB frames."""
-    n = sum(int(np.prod([round((b.hi[a] - b.lo[a]) / cfg.dx) for a in range(cfg.dim)])) for b in cfg.geometry.fluid)
+    n = estimate_count(cfg)
     end = cfg.time.end
     snaps = 2 + (end / cfg.output.snapshot_interval if cfg.output.snapshot_interval else 0)
     frames = 1 + end / cfg.output.frame_interval if cfg.output.frame_interval else 0
@@ -372,14 +378,20 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
     renderer = FrameRenderer(len(scene.pos), cfg.dim, *_view_box(cfg, scene), cfg.dx, cfg.output.image_size,
                              cfg.output.renderer)
     out = folder / f"frames_{field}"
-    for k, path in enumerate(snaps):
-        solver.restore(dict(np.load(path)))
+    k = 0
+    for path in snaps:
+        data = output.read_snapshot(path)
+        if data is None:
+            echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
+            continue
+        solver.restore(data)
         values, unit, vrange = color_values(cfg, solver, solver.arrays(), field, value_range)
         if k == 0:
             write_legend(out, field, unit, vrange, renderer.backend)
             value_range = vrange  # one range for the whole sequence
         renderer.render(solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png")
-    echo(f"{len(snaps)} frames in {out}")
+        k += 1
+    echo(f"{k} frames in {out}")
     if mp4:
         ffmpeg = shutil.which("ffmpeg")
         if ffmpeg is None:
@@ -399,12 +411,14 @@ def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None)
         raise config_mod.ConfigError(f"--resume {folder}: not a run folder (no config.yaml)")
     cfg = config_mod.load(folder / "config.yaml", list(overrides))
     latest = None
-    for path in folder.glob("snapshots/*.npz"):
-        with np.load(path) as data:
-            if "acc" in data and (latest is None or int(data["steps"]) > latest[0]):
-                latest = (int(data["steps"]), path)
+    for path in sorted(folder.glob("snapshots/*.npz")):
+        data = output.read_snapshot(path)
+        if data is None:
+            echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
+        elif "acc" in data and "steps" in data and (latest is None or int(data["steps"]) > latest[0]):
+            latest = (int(data["steps"]), path)
     if latest is None:
-        raise config_mod.ConfigError(f"--resume {folder}: no snapshot to continue from")
+        raise config_mod.ConfigError(f"--resume {folder}: no readable snapshot to continue from")
     init_taichi(cfg)
     job = Run(cfg, folder, echo, resume_from=latest[1])
     return job.finish(job.loop(max_steps))
@@ -420,8 +434,11 @@ def _limits_crossed(stop, clock, row):
     return None
 
 
-def _progress(clock, cfg, n_total: int, wall: float, steps: int, t0: float) -> str:
+def _progress(clock, cfg, n_total: int, wall: float, steps: int, since, now: float) -> str:
+    """The progress line; the ETA extrapolates the pace since ``since`` = (wall, t) after the first batch."""
     rate = n_total * steps / wall
-    eta = wall * (cfg.time.end - clock.t) / max(clock.t - t0, 1e-30)
+    eta = ""
+    if since is not None and clock.t > since[1]:
+        eta = f"  ETA {(now - since[0]) * (cfg.time.end - clock.t) / (clock.t - since[1]):.0f} s"
     return (f"t = {clock.t:.4g}/{cfg.time.end:g} s  step {clock.steps}  dt = {clock.dt:.3g} ({clock.dt_limit})  "
-            f"{rate:.3g} particle-steps/s  ETA {eta:.0f} s")
+            f"{rate:.3g} particle-steps/s{eta}")

@@ -11,13 +11,18 @@ k = 2 pi / domain length, rho = rho0: a standing acoustic wave).
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .config import CaseConfig
+from .config import CaseConfig, ConfigError
 from .kernels import Q_MAX
 from .particles import FLUID, WALL
+
+# memory a particle takes, per dimension in f32 (Taichi fields and the numpy scene; twice in f64): the slope of peak
+# RSS over a_over_dx = 50, 200, 400 of the 2-D dam break is 243 bytes a particle
+BYTES_PER_PARTICLE = 125
 
 
 @dataclass
@@ -103,7 +108,47 @@ def fluid_points(block, dx: float) -> np.ndarray:
     return pts
 
 
+def estimate_count(cfg: CaseConfig) -> int:
+    """The particles of the case, from its geometry alone (nothing allocated): blocks as full boxes of lattice
+    points, a tank as its wall shell."""
+    def points(lo, hi) -> int:
+        return math.prod(max(1, round((b - a) / cfg.dx)) for a, b in zip(lo, hi))
+
+    count = sum(points(block.lo, block.hi) for block in cfg.geometry.fluid)
+    count += sum(points(block.lo, block.hi) for block in cfg.geometry.walls)
+    if cfg.geometry.tank is not None:
+        solid = tank_solid(cfg)
+        count += points(solid.lo, solid.hi) - points(solid.hollow_lo, solid.hollow_hi)
+    return count
+
+
+def check_memory(cfg: CaseConfig) -> None:
+    """Stop before anything is allocated when the case cannot fit in the machine's memory."""
+    count = estimate_count(cfg)
+    need = count * BYTES_PER_PARTICLE * cfg.dim * (2 if cfg.precision == "f64" else 1)
+    available = _available_memory()
+    if available is not None and need > 0.8 * available:
+        raise ConfigError(f"dx: at dx = {cfg.dx:g} the case has about {count:.3g} particles, about "
+                          f"{need / 2**30:.3g} GiB of memory; this machine has {available / 2**30:.3g} GiB "
+                          f"available (a larger dx, or a smaller geometry, fits)")
+
+
+def _available_memory() -> float | None:
+    try:
+        with open("/proc/meminfo") as info:
+            for line in info:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
 def build(cfg: CaseConfig) -> Scene:
+    check_memory(cfg)
     n, dx, rho0 = cfg.dim, cfg.dx, cfg.fluid.rho0
     blocks = [fluid_points(b, dx) for b in cfg.geometry.fluid]
     fluid = np.concatenate(blocks)

@@ -42,7 +42,7 @@ from .kernels import SmoothingKernel
 from .neighbors import CellGrid
 from .particles import FLUID, Particles
 from .shifting import Shifting
-from .viscosity import REGISTRY, Context
+from .viscosity import REGISTRY, context as viscosity_context, effective as effective_viscosity
 from .viscosity import bulk as bulk_term
 from .running import Running
 from .saved import SavedState
@@ -103,15 +103,11 @@ class Solver:
         sh = cfg.shifting
         self.shifting = Shifting(sh.R, sh.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, self.p, self.grid,
                                  self.kernel) if sh.type != "none" else None
-        model = REGISTRY[cfg.viscosity.model]
-        ctx = Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
-        self.effective = model.effective(cfg.viscosity.params, ctx)
+        model, ctx = REGISTRY[cfg.viscosity.model], viscosity_context(cfg)
+        self.effective = effective_viscosity(cfg)
         self.viscosity = model.Model(cfg.viscosity.params, ctx, self.p) if model.Model else None
-        self.bulk = None
-        if cfg.viscosity.bulk is not None:
-            lam = cfg.viscosity.bulk.second_viscosity(self.effective.mu, cfg.dim)
-            self.effective = self.effective.with_lambda(lam, ctx)
-            self.bulk = bulk_term.Model(cfg.viscosity.bulk, self.effective, ctx, self.p)
+        self.bulk = bulk_term.Model(cfg.viscosity.bulk, self.effective, ctx, self.p) \
+            if cfg.viscosity.bulk is not None else None
         # compile-time switches
         self.has_gravity = self.gravity is not None
         self.conjugate_pressure = cfg.pressure_gradient == "conjugate"
@@ -569,12 +565,13 @@ class Solver:
                        "deepest": got["deepest"]}
         self.row_clock = self._clock_from(values, counts)
         self._row_state = self._state_from(values, counts)
-        budget = got["kinetic"] + got["potential"] + got["internal"] + got["wall_energy"] - got["dissipated"] - \
+        dissipated = 0.0 - got["dissipated"]  # the energy dissipated (>= 0): the running sum integrates the power
+        budget = got["kinetic"] + got["potential"] + got["internal"] + got["wall_energy"] + dissipated - \
             got["diffused"]
         clock = self.row_clock
         return {"t": clock.t, "step": clock.steps, "dt": clock.dt, "dt_limit": clock.dt_limit,
-                **{k: got[k] for k in ("kinetic", "potential", "internal", "wall_energy", "dissipation_power",
-                                       "dissipated", "diffused")},
+                **{k: got[k] for k in ("kinetic", "potential", "internal", "wall_energy", "dissipation_power")},
+                "dissipated": dissipated, "diffused": got["diffused"],
                 "budget": budget, "max_speed": got["max_speed"], "max_density_deviation": got["max_density_deviation"]}
 
     def _state_from(self, row, counts) -> dict:

@@ -7,6 +7,7 @@ import yaml
 
 from taichi_sph import config
 from taichi_sph.config import ConfigError
+from taichi_sph.viscosity import REGISTRY as VISCOSITY_MODELS
 
 from conftest import CASES, ROOT
 
@@ -42,7 +43,7 @@ BAD = [  # (case text, fragments the message must contain)
     (set_key(DAM, "geometry.fluid", []), ["geometry.fluid: the case has no fluid block"]),
     (set_key(DAM, "geometry.fluid.0.hi", [1.0, 0.2]), ["geometry.fluid.0: block", "lies outside geometry.tank"]),
     (set_key(DAM, "viscosity.model", "moris"), ["unknown viscous model 'moris' (did you mean 'morris'?)",
-                                                "known models: none, artificial, morris, monaghan_gingold"]),
+                                                f"known models: {', '.join(VISCOSITY_MODELS)}"]),
     (set_key(DAM, "viscosity", {"model": "none", "bulk": {"kappa": 1.0}}), ["viscosity.bulk", "monaghan_gingold"]),
     (set_key(DAM, "viscosity", {"model": "morris", "nu": 1e-6, "mu": 1e-3}), ["exactly one of nu (m^2/s) or mu"]),
     (set_key(DAM, "kernel.type", "wendland"), ["kernel.type: expected one of 'wendland_c2'", "got 'wendland'"]),
@@ -54,8 +55,10 @@ BAD = [  # (case text, fragments the message must contain)
     ("- just\n- a list\n", ["a case file must be a mapping of sections"]),
     (set_key(DAM, "precision", "f16"), ["precision: expected one of 'f32', 'f64', got 'f16'"]),
     (set_key(DAM, "output.color_range", [0, 1, 2]), ["output.color_range: expected [low, high]"]),
-    (set_key(DAM, "gravity", None).replace("type: hydrostatic", "type: hydrostatic"),
-     ["initial.type: 'hydrostatic' needs gravity"]),
+    (set_key(DAM, "gravity", None), ["initial.type: 'hydrostatic' needs gravity"]),
+    (set_key(DAM, "kernel.h_over_dx", 0.5), ["kernel.h_over_dx: expected a number >= 1", "got 0.5"]),
+    (set_key(DAM, "params.a_over_dx", "9**9**9"), ["params.a_over_dx: '9**9**9' is too large a number"]),
+    (set_key(DAM, "params.a_over_dx", "1e300 * 1e300"), ["params.a_over_dx", "is not a finite number"]),
     (set_key(DAM, "output.diagnostics_every", 0), ["output.diagnostics_every: expected an integer >= 1, got 0"]),
     (set_key(DAM, "output.diagnostics_every", 2.5), ["output.diagnostics_every: expected an integer, got 2.5"]),
     (set_key(DAM, "dx", "a / b"), ["dx: 'a / b' is not a number, and 'b' is not a name in params"]),
@@ -73,6 +76,29 @@ def test_bad_case_gives_one_clear_line(tmp_path, text, fragments):
     assert message.startswith(f"{path}") and "\n" not in message
     for fragment in fragments:
         assert fragment in message
+
+
+def test_a_binary_file_is_not_a_case(tmp_path):
+    path = tmp_path / "case.yaml"
+    path.write_bytes(bytes(range(128, 256)) * 8)
+    with pytest.raises(ConfigError, match=r"case.yaml: not a YAML case file \(not UTF-8 text"):
+        config.load(path)
+
+
+@pytest.mark.parametrize("model, sets", [("morris", ["viscosity.nu=1e-6"]), ("none", []),
+                                         ("monaghan_gingold", ["viscosity.mu=1e-3"])])
+def test_the_viscous_model_switches_from_the_command_line(model, sets):
+    # dam_break.yaml is artificial viscosity with alpha: the new model starts from its own keys, not alpha
+    cfg = config.load(CASES / "dam_break.yaml", [f"viscosity.model={model}", *sets])
+    assert cfg.viscosity.model == model
+    for assignment in sets:
+        key, value = assignment.split("=")
+        assert getattr(cfg.viscosity.params, key.split(".")[1]) == float(value)
+
+
+def test_a_switched_model_asks_for_its_required_keys_by_name():
+    with pytest.raises(ConfigError, match=r"give exactly one of nu \(m\^2/s\) or mu .*--set viscosity.model=morris"):
+        config.load(CASES / "dam_break.yaml", ["viscosity.model=morris"])
 
 
 def test_error_names_the_line_of_the_key(tmp_path):
@@ -94,6 +120,17 @@ def test_cli_reports_bad_overrides_without_traceback(args, fragment):
     assert res.returncode == 1
     assert fragment in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_a_case_too_big_for_the_machine_stops_in_one_line_before_allocating(tmp_path):
+    for command in (["check"], ["run", "--out", str(tmp_path / "run")]):
+        res = subprocess.run([sys.executable, "-m", "taichi_sph", *command, str(CASES / "dam_break.yaml"), "--set",
+                              "params.a_over_dx=1e6"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+        assert res.returncode == 1 and "Traceback" not in res.stderr
+        assert len(res.stderr.strip().splitlines()) == 1
+        assert "about 2e+12 particles" in res.stderr and "GiB available" in res.stderr
+        assert all(line.startswith("[Taichi]") for line in res.stdout.splitlines())  # nothing before it
+    assert not (tmp_path / "run").exists()
 
 
 def test_unwritable_run_folder_is_an_error_before_the_run(tmp_path):

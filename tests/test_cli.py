@@ -4,6 +4,7 @@ import sys
 
 import yaml
 
+from taichi_sph import config
 from taichi_sph.output import read_csv
 
 from conftest import CASES, ROOT
@@ -46,8 +47,10 @@ def test_check_prints_the_resolved_case():
 def test_list_shows_the_cases():
     res = cli("list", CASES)
     assert res.returncode == 0
+    lines = {line.split()[0]: line for line in res.stdout.splitlines() if line.strip()}
     for path in CASES.glob("*.yaml"):
-        assert path.stem in res.stdout
+        assert "INVALID" not in lines[path.stem]  # every shipped case loads
+        assert f"-D  viscosity {config.load(path).viscosity.model}" in lines[path.stem]
 
 
 def test_bad_input_is_one_clear_line(tmp_path):
@@ -59,3 +62,14 @@ def test_bad_input_is_one_clear_line(tmp_path):
     assert "Traceback" not in res.stderr
     res = cli("run", CASES / "dam_break.yaml", "--set", "viscosity.model=morris_typo")
     assert res.returncode == 1 and "known models" in res.stderr
+
+
+def test_the_eta_leaves_out_the_start_up():
+    from taichi_sph.runner import _progress
+    from taichi_sph.solver import Clock
+    cfg = config.load(CASES / "dam_break.yaml")  # time.end = 0.5
+    clock = Clock(t=0.2, reached=False, steps=200, dt=1e-3, dt_limit="cfl", dt0=1e-3)
+    assert "ETA" not in _progress(clock, cfg, 7032, 30.0, 200, None, 30.0)  # no pace measured yet
+    # 25 s of compiling and a first batch to t = 0.1, then 5 s to t = 0.2: 0.3 s of simulated time left take 15 s
+    line = _progress(clock, cfg, 7032, 30.0, 200, (25.0, 0.1), 30.0)
+    assert line.endswith("ETA 15 s")

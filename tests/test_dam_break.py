@@ -20,7 +20,10 @@ def test_front_at_T2_within_10_percent_of_martin_moyce(tmp_path):
     z_ref = np.interp(2.0, T_ref, Z_ref)
     assert abs(z_sim - z_ref) < 0.10 * z_ref
     metrics = json.loads((result.folder / "metrics.json").read_text())
-    assert metrics["front_error_mean"] is not None and metrics["Re"] > 0
+    assert metrics["front_error_mean"] < 0.10  # over T <= 2.2 (measured 0.056)
+    alpha, c0, a = 0.02, 25.0, 0.146  # dam_break.yaml: nu = alpha h c0 / (2 (n + 2)), Re = sqrt(4 g a) a / nu
+    assert metrics["nu"] == pytest.approx(alpha * metrics["h"] * c0 / 8)
+    assert metrics["Re"] == pytest.approx(np.sqrt(4 * 9.81 * a) * a / metrics["nu"])
 
 
 def test_dam_break_3d_runs_and_writes_frames(tmp_path):
@@ -29,7 +32,9 @@ def test_dam_break_3d_runs_and_writes_frames(tmp_path):
     assert len(frames) >= 3
     assert result.metrics["status"] == "ok" and result.metrics["dim"] == 3
     diag = read_csv(result.folder / "diagnostics.csv")
-    assert diag["kinetic"][-1] > 0  # the column has started to fall
+    released = diag["potential"][0] - diag["potential"][-1]  # the column has started to fall ...
+    assert released > 0.01 * diag["potential"][0]
+    assert diag["kinetic"][-1] == pytest.approx(released, rel=0.1)  # ... and its potential energy became motion
 
 
 @pytest.mark.parametrize("viscosity", [
@@ -45,7 +50,10 @@ def test_every_viscous_model_runs_the_dam_break_to_the_end(tmp_path, viscosity):
                       "time.end=0.5", "output.frame_interval=null")
     assert result.metrics["status"] == "ok" and result.metrics["t_end"] == pytest.approx(0.5)
     diag = read_csv(result.folder / "diagnostics.csv")
-    assert np.all(diag["dissipated"] <= 0)  # viscous work only removes energy
+    assert np.all(diag["dissipated"] >= 0)  # viscous forces only remove energy
+    assert diag["dissipated"][-1] > 0
+    stored = diag["kinetic"] + diag["potential"] + diag["internal"] + diag["wall_energy"]
+    np.testing.assert_allclose(diag["budget"], stored + diag["dissipated"] - diag["diffused"], rtol=1e-9)
     # weakly compressible: impacts and lone splash droplets spike single particles (up to 0.15 with Morris,
     # within the case's stop band of 0.3), but in 90 % of the rows every particle is within 5 % of rho0
     assert np.percentile(diag["max_density_deviation"], 90) < 0.05

@@ -5,6 +5,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from taichi_sph import config
 from taichi_sph.output import read_csv
@@ -57,8 +58,42 @@ def test_sigint_stops_with_a_snapshot_and_says_how_to_resume(tmp_path):
     snap = np.load(out / "snapshots" / "interrupted.npz")
     assert 0 < float(snap["t"]) < 0.3
     assert read_csv(out / "diagnostics.csv")["t"].max() <= float(snap["t"]) * (1 + 1e-9)  # CSV: 10 digits
-    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out), "--set", "time.end=0.1"],
+    end = float(snap["t"]) + 0.01  # a little further than the interrupted run got
+    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out), "--set", f"time.end={end}"],
                          capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert res.returncode == 0, res.stderr
     assert "resumed from interrupted.npz" in res.stdout
-    assert float(np.load(out / "snapshots" / "final.npz")["t"]) >= 0.1 or float(snap["t"]) >= 0.1
+    final = np.load(out / "snapshots" / "final.npz")
+    assert float(final["t"]) == np.float32(end) and int(final["steps"]) > int(snap["steps"])
+
+
+def test_a_killed_run_resumes_from_its_newest_readable_snapshot(tmp_path):
+    """kill -9 mid-run, the newest snapshot truncated: the resumed run skips it, drops the rows written after the
+    snapshot it continues from, and ends in the uninterrupted run's state."""
+    sets = ["params.a_over_dx=12", "time.end=0.3", "output.snapshot_interval=0.02", "output.vtk=false"]
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out", str(out)]
+    proc = subprocess.Popen(cmd + [a for s in sets for a in ("--set", s)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    while not (out / "snapshots" / "snap_00004.npz").is_file():
+        assert proc.poll() is None, proc.stderr.read()
+        time.sleep(0.02)
+    proc.kill()
+    proc.wait(timeout=30)
+    newest = sorted((out / "snapshots").glob("snap_*.npz"))[-1]
+    newest.write_bytes(newest.read_bytes()[:1000])  # as a crash mid-write would have left it without the rename
+    t_rows = read_csv(out / "diagnostics.csv")["t"]
+    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out)], capture_output=True,
+                         text=True, cwd=ROOT, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert f"{newest} cannot be read" in res.stdout
+    for name in ("diagnostics.csv", "front.csv"):
+        t = read_csv(out / name)["t"]
+        assert np.all(np.diff(t) > 0), name  # no row written twice, none going back in time
+    assert len(t_rows) > 1 and read_csv(out / "diagnostics.csv")["t"][-1] == pytest.approx(0.3)
+    whole = run(config.load(CASES / "dam_break.yaml", sets), tmp_path / "whole", echo=lambda *a: None)
+    a = np.load(whole.folder / "snapshots" / "final.npz")
+    b = np.load(out / "snapshots" / "final.npz")
+    for name in ("pos", "vel", "rho", "t", "steps"):
+        assert np.array_equal(a[name], b[name]), name
+    assert np.array_equal(read_csv(whole.folder / "diagnostics.csv")["step"], read_csv(out / "diagnostics.csv")["step"])

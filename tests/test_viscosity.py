@@ -91,12 +91,8 @@ def test_stated_viscosities():
 
 
 def effective_of(cfg):
-    from taichi_sph.viscosity import REGISTRY, Context
-    ctx = Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
-    eff = REGISTRY[cfg.viscosity.model].effective(cfg.viscosity.params, ctx)
-    if cfg.viscosity.bulk is not None:
-        eff = eff.with_lambda(cfg.viscosity.bulk.second_viscosity(eff.mu, cfg.dim), ctx)
-    return eff
+    from taichi_sph.viscosity import effective
+    return effective(cfg)  # what the solver, the probes and the metrics use
 
 
 @pytest.mark.parametrize("viscosity, message", [
