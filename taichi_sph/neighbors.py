@@ -11,6 +11,8 @@ import math
 import numpy as np
 import taichi as ti
 
+from .particles import SERIAL_BELOW
+
 
 @ti.data_oriented
 class CellGrid:
@@ -18,6 +20,7 @@ class CellGrid:
         """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
         sort is still found by every neighbour within the support."""
         self.dim, self.n = dim, n_particles
+        self.serial = n_particles < SERIAL_BELOW  # the sort's loops run serially (see particles.SERIAL_BELOW)
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
         self.reach = 2  # cells per support radius: a particle's neighbours lie within `reach` cells of its own
@@ -84,7 +87,8 @@ class CellGrid:
     def _count(self, pos: ti.template()):
         # cell_count is all 0 here: zero when allocated, and _scatter clears each cell after use
         self.escaped[None] = -1
-        for i in pos:
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
             x = pos[i]
             for d in ti.static(range(self.dim)):
                 if ti.static(not self.periodic[d]):
@@ -97,6 +101,7 @@ class CellGrid:
     @ti.func
     def _prefix_sum(self):
         # exclusive scan in three passes: chunk totals, serial scan over chunks, scan inside each chunk
+        ti.loop_config(serialize=self.serial)
         for b in range(self.num_chunks):
             s = 0
             for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_cells)):
@@ -108,6 +113,7 @@ class CellGrid:
             total = self.cell_start[self.num_cells]
             self.cell_start[self.num_cells] = total + self.chunk_start[b]
             self.chunk_start[b] = total
+        ti.loop_config(serialize=self.serial)
         for b in range(self.num_chunks):
             s = self.chunk_start[b]
             for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_cells)):
@@ -116,9 +122,11 @@ class CellGrid:
 
     @ti.func
     def _scatter(self):
-        for i in self.cell_of:
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
             self.order[self.cell_start[self.cell_of[i]] + self.slot[i]] = i
-        for c in self.cell_count:  # insertion sort by old index: a deterministic order inside each cell
+        ti.loop_config(serialize=self.serial)
+        for c in range(self.num_cells):  # insertion sort by old index: a deterministic order inside each cell
             a, b = self.cell_start[c], self.cell_start[c + 1]
             for k in range(a + 1, b):
                 key = self.order[k]

@@ -4,6 +4,9 @@ import taichi as ti
 
 FLUID, WALL = 0, 1
 STATE = ("pos", "vel", "rho", "mass", "kind")
+# below this many particles the light loops of a step (kicks, drifts, sort, reorder) run serially on the calling
+# thread: a parallel loop of the CPU backend costs a thread-pool round trip (tens of microseconds) whatever its size
+SERIAL_BELOW = 4000
 
 
 @ti.data_oriented
@@ -15,6 +18,7 @@ class Particles:
 
     def __init__(self, n: int, dim: int, dtype):
         self.n, self.dim, self.dtype = n, dim, dtype
+        self.serial = n < SERIAL_BELOW  # light loops: ti.loop_config(serialize=self.serial)
         self.pos = ti.Vector.field(dim, dtype, n)
         self.vel = ti.Vector.field(dim, dtype, n)
         self.rho = ti.field(dtype, n)
@@ -39,10 +43,12 @@ class Particles:
     def reorder(self, order: ti.template()):
         """Permute the state and the carried fields so that new index k holds old particle order[k], in two
         loops: buffer[k] = field[order[k]], then field[k] = buffer[k]."""
-        for k in order:
+        ti.loop_config(serialize=self.serial)
+        for k in range(self.n):
             for m in ti.static(range(len(self._moved))):
                 self._buffers[m][k] = self._moved[m][order[k]]
-        for k in order:
+        ti.loop_config(serialize=self.serial)
+        for k in range(self.n):
             for m in ti.static(range(len(self._moved))):
                 self._moved[m][k] = self._buffers[m][k]
 

@@ -46,7 +46,8 @@ class Shifting:
     @ti.func
     def apply(self, max_speed):
         """Shift every fluid particle by the rule above (max_speed = 0: no shift); a loop of the calling kernel."""
-        for i in self.p.pos:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             if self.p.kind[i] == FLUID:
                 d = -self.cfl * (max_speed / self.c0) * (2.0 * self.kernel.h) ** 2 * self.gradient[i]
                 length = d.norm()

@@ -313,7 +313,8 @@ class Solver:
     def _half_drift(self):
         """v^(n+1/2) = v^n + dt/2 a^n, x^(n+1/2) = x^n + dt/2 v^(n+1/2), and rho^(n+1/2) predicted with the last
         step's rate, rho^n + dt/2 drho^(n-1/2) (an O(dt^2) error, so the midpoint rule below stays second order)."""
-        for i in self.p.pos:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             if self.p.kind[i] == FLUID:
                 dt = self.dt_step[None]
                 v = self.p.vel[i] + 0.5 * dt * self.p.acc[i]
@@ -326,7 +327,8 @@ class Solver:
     def _drift(self):
         """rho^(n+1) = rho^n + dt drho(x^(n+1/2), v^(n+1/2), rho^(n+1/2)), x^(n+1) = x^(n+1/2) + dt/2 v^(n+1/2)."""
         self.diffused.add(self.dt_step[None] * self.diffusion_power[None])
-        for i in self.p.pos:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             if self.p.kind[i] == FLUID:
                 dt = self.dt_step[None]
                 self.p.rho[i] = self.rho_start[i] + dt * self.p.drho[i]
@@ -339,7 +341,8 @@ class Solver:
         """The second half kick, and max |v|, max |a| for the next step's dt (and the shift)."""
         self.extremes[0] = 0.0
         self.extremes[1] = 0.0
-        for i in self.p.pos:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             if self.p.kind[i] == FLUID:
                 v = self.p.vel[i] + 0.5 * self.dt_step[None] * self.p.acc[i]
                 self.p.vel[i] = v
