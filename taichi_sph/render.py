@@ -1,13 +1,15 @@
 """Offscreen PNG frames: Taichi GGUI (``ti.ui.Window(show_window=False)``), or Taichi's CPU ``ti.GUI`` where no
-Vulkan driver exists. Particles are coloured by one field over a fixed range (viridis), walls grey; a colour bar
-runs along the bottom edge, and the range is stated in ``frames/legend.json``. 3-D scenes are drawn in an oblique
-projection (x to the right, y up, z receding at 30 degrees).
+Vulkan driver exists. Particles are coloured by one field over a fixed range (viridis), walls grey. Below the
+particles a strip holds the colour bar, its range at its ends, the field with its unit and the time (text drawn
+with Pillow, which also writes the PNG); the range is stated in ``frames/legend.json`` too. 3-D scenes are drawn
+in an oblique projection (x to the right, y up, z receding at 30 degrees).
 """
 import json
 from pathlib import Path
 
 import numpy as np
 import taichi as ti
+from PIL import Image, ImageDraw, ImageFont
 
 from .particles import WALL
 
@@ -15,6 +17,8 @@ from .particles import WALL
 _VIRIDIS = ((0.267, 0.005, 0.329), (0.230, 0.322, 0.546), (0.128, 0.567, 0.551), (0.369, 0.789, 0.383),
             (0.993, 0.906, 0.144))
 _BAR = 64  # colour-bar swatches
+_BAR_SPAN = (0.35, 0.65)  # the bar's ends, as fractions of the image width
+_STRIP = 0.1  # the share of the image height below the particles: colour bar and text
 _OBLIQUE = 0.5 * np.array([np.cos(np.pi / 6), np.sin(np.pi / 6)])
 
 
@@ -40,12 +44,19 @@ class FrameRenderer:
         corners = self._project(np.array(np.meshgrid(*zip(lo, hi))).reshape(dim, -1).T)
         self.view_lo, view_hi = corners.min(axis=0), corners.max(axis=0)
         width, height = self.size
-        self.scale = 0.96 * min(width / (view_hi[0] - self.view_lo[0]), height / (view_hi[1] - self.view_lo[1]))
-        self.offset = 0.5 * (np.array([width, height]) - self.scale * (view_hi - self.view_lo))
+        self.strip = max(16, int(round(_STRIP * height)))  # pixels below the particles
+        above = height - self.strip
+        self.scale = 0.96 * min(width / (view_hi[0] - self.view_lo[0]), above / (view_hi[1] - self.view_lo[1]))
+        self.offset = 0.5 * (np.array([width, above]) - self.scale * (view_hi - self.view_lo)) + [0.0, self.strip]
         self.radius_px = max(1.0, 0.5 * dx * self.scale)
-        total = n_particles + _BAR
-        self.xy = ti.Vector.field(2, ti.f32, total)
-        self.rgb = ti.Vector.field(3, ti.f32, total)
+        self.xy = ti.Vector.field(2, ti.f32, n_particles)
+        self.rgb = ti.Vector.field(3, ti.f32, n_particles)
+        self.bar_xy = ti.Vector.field(2, ti.f32, _BAR)
+        self.bar_rgb = ti.Vector.field(3, ti.f32, _BAR)
+        self.bar_radius_px = 0.6 * (_BAR_SPAN[1] - _BAR_SPAN[0]) * width / _BAR
+        self._fill_bar(0.5 * self.strip / height)
+        self.font_size = max(9, int(0.42 * self.strip))
+        self.font = _font(self.font_size)
         self.window, self.backend = window, "gui"
         if window is not None:
             self.canvas, self.backend = window.get_canvas(), "ggui"
@@ -65,49 +76,88 @@ class FrameRenderer:
         return x[:, :2] + x[:, 2:3] * _OBLIQUE
 
     @ti.kernel
+    def _fill_bar(self, y: float):
+        for k in self.bar_xy:
+            s = (k + 0.5) / _BAR
+            self.bar_xy[k] = ti.Vector([_BAR_SPAN[0] + (_BAR_SPAN[1] - _BAR_SPAN[0]) * s, y])
+            self.bar_rgb[k] = viridis(s)
+
+    @ti.kernel
     def _fill(self, pos: ti.template(), kind: ti.template(), value: ti.types.ndarray(), lo: float, hi: float,
               scale: float, ox: float, oy: float, vx: float, vy: float, w: float, hgt: float):
-        n = pos.shape[0]
         for i in self.xy:
-            if i < n:
-                x = pos[i]
-                px = ti.cast(x[0], ti.f32)
-                py = ti.cast(x[1], ti.f32)
-                if ti.static(self.dim == 3):
-                    px += ti.cast(x[2], ti.f32) * _OBLIQUE[0]
-                    py += ti.cast(x[2], ti.f32) * _OBLIQUE[1]
-                self.xy[i] = ti.Vector([(ox + scale * (px - vx)) / w, (oy + scale * (py - vy)) / hgt])
-                self.rgb[i] = ti.Vector([0.6, 0.6, 0.6])
-                if kind[i] != WALL:
-                    self.rgb[i] = viridis((value[i] - lo) / (hi - lo))
-            else:  # colour bar along the bottom edge
-                s = (i - n + 0.5) / _BAR
-                self.xy[i] = ti.Vector([0.1 + 0.8 * s, 0.012])
-                self.rgb[i] = viridis(s)
+            x = pos[i]
+            px = ti.cast(x[0], ti.f32)
+            py = ti.cast(x[1], ti.f32)
+            if ti.static(self.dim == 3):
+                px += ti.cast(x[2], ti.f32) * _OBLIQUE[0]
+                py += ti.cast(x[2], ti.f32) * _OBLIQUE[1]
+            self.xy[i] = ti.Vector([(ox + scale * (px - vx)) / w, (oy + scale * (py - vy)) / hgt])
+            self.rgb[i] = ti.Vector([0.6, 0.6, 0.6])
+            if kind[i] != WALL:
+                self.rgb[i] = viridis((value[i] - lo) / (hi - lo))
 
     def draw(self, pos, kind, value: np.ndarray, value_range) -> None:
-        """Colour the particles; on GGUI, draw them on the canvas."""
+        """Colour the particles; on GGUI, draw them and the colour bar on the canvas."""
         lo, hi = map(float, value_range)
         self._fill(pos, kind, value.astype(np.float32), lo, hi if hi > lo else lo + 1.0, self.scale,
                    *self.offset, *self.view_lo, *self.size)
         if self.backend == "ggui":
             self.canvas.set_background_color((1.0, 1.0, 1.0))
             self.canvas.circles(self.xy, radius=self.radius_px / self.size[1], per_vertex_color=self.rgb)
+            self.canvas.circles(self.bar_xy, radius=self.bar_radius_px / self.size[1], per_vertex_color=self.bar_rgb)
 
-    def render(self, pos, kind, value: np.ndarray, value_range, path: Path) -> None:
+    def render(self, pos, kind, value: np.ndarray, value_range, path: Path, field: str, unit: str, t: float) -> None:
+        """A PNG of the particles coloured by ``field`` (in ``unit``) at time t, with the bar's range written out."""
         self.draw(pos, kind, value, value_range)
         path.parent.mkdir(parents=True, exist_ok=True)
+        image = Image.fromarray(self._pixels())
+        self._caption(ImageDraw.Draw(image), field, unit, value_range, t)
+        image.save(path, compress_level=1)
+
+    def _pixels(self) -> np.ndarray:
+        """The drawn picture as rows of RGB bytes, top row first."""
         if self.backend == "ggui":
-            self.window.save_image(str(path))
+            columns = self.window.get_image_buffer_as_numpy()  # [x, y, rgba], y = 0 at the bottom
         else:
             gui = ti.GUI("taichi-sph", res=self.size, show_gui=False, background_color=0xFFFFFF)
-            rgb = (np.clip(self.rgb.to_numpy(), 0, 1) * 255).astype(np.uint32)
-            gui.circles(self.xy.to_numpy(), radius=self.radius_px, color=(rgb[:, 0] << 16) + (rgb[:, 1] << 8) + rgb[:, 2])
-            gui.show(str(path))
+            for xy, rgb, radius in ((self.xy, self.rgb, self.radius_px), (self.bar_xy, self.bar_rgb,
+                                                                          self.bar_radius_px)):
+                packed = (np.clip(rgb.to_numpy(), 0, 1) * 255).astype(np.uint32)
+                gui.circles(xy.to_numpy(), radius=radius,
+                            color=(packed[:, 0] << 16) + (packed[:, 1] << 8) + packed[:, 2])
+            gui.core.update()
+            columns = gui.get_image()
+        rgb = np.clip(columns[:, ::-1, :3], 0.0, 1.0).transpose(1, 0, 2)
+        return (rgb * 255.0 + 0.5).astype(np.uint8)
+
+    def _caption(self, draw, field: str, unit: str, value_range, t: float) -> None:
+        """One line across the strip: the field and unit, the bar's low and high ends, t."""
+        width, height = self.size
+        font, y, pad = self.font, height - 0.5 * self.strip, 0.3 * self.font_size
+        left, right = _BAR_SPAN[0] * width - self.bar_radius_px, _BAR_SPAN[1] * width + self.bar_radius_px
+        _text(draw, pad, y, f"{field} ({unit})", font, ends_at_x=False)
+        _text(draw, left - pad, y, f"{value_range[0]:.3g}", font, ends_at_x=True)
+        _text(draw, right + pad, y, f"{value_range[1]:.3g}", font, ends_at_x=False)
+        _text(draw, width - pad, y, f"t = {t:.4g} s", font, ends_at_x=True)
+
+
+def _text(draw, x: float, y: float, text: str, font, ends_at_x: bool) -> None:
+    """Black text centred on height y, starting (or ending) at x."""
+    x0, y0, x1, y1 = draw.textbbox((0, 0), text, font=font)
+    draw.text((x - (x1 if ends_at_x else x0), y - 0.5 * (y0 + y1)), text, fill=(0, 0, 0), font=font)
+
+
+def _font(size: int):
+    try:
+        return ImageFont.load_default(size=size)  # Pillow's own scalable font (FreeType)
+    except (TypeError, OSError, ImportError):  # an older Pillow, or one built without FreeType
+        return ImageFont.load_default()
 
 
 def write_legend(folder: Path, field: str, unit: str, value_range, backend: str) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     legend = {"color_by": field, "unit": unit, "range": list(map(float, value_range)), "colormap": "viridis",
-              "colorbar": "bottom edge, low at left", "walls": "grey", "renderer": backend}
+              "colorbar": "below the particles, low at left, its range written at its ends", "walls": "grey",
+              "renderer": backend}
     (folder / "legend.json").write_text(json.dumps(legend, indent=2))

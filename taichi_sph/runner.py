@@ -302,7 +302,8 @@ class Run:
             if self.frame_count == 0:
                 write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend)
             self.renderer.render(solver.p.pos, solver.p.kind, values, vrange,
-                                 self.folder / "frames" / f"frame_{self.frame_count:05d}.png")
+                                 self.folder / "frames" / f"frame_{self.frame_count:05d}.png", cfg.output.color_by,
+                                 unit, t)
             self.frame_count += 1
         if self.snaps.due(t):
             self.snap_count += 1
@@ -389,7 +390,8 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
         if k == 0:
             write_legend(out, field, unit, vrange, renderer.backend)
             value_range = vrange  # one range for the whole sequence
-        renderer.render(solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png")
+        renderer.render(solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png", field, unit,
+                        float(data["t"]))
         k += 1
     echo(f"{k} frames in {out}")
     if mp4:

@@ -23,9 +23,23 @@ def test_frames_are_valid_and_not_blank(tmp_path, renderer):
     for frame in frames:
         img = read_png(frame)
         assert img.shape == (240, 320, 3)
-        background = np.all(img > 245, axis=-1)
+        particles, strip = img[:216], img[216:]  # the bottom 10 %: colour bar and text
+        background = np.all(particles > 245, axis=-1)
         assert 0.02 < 1.0 - background.mean() < 0.9  # particles cover part of the picture
-        colours = {tuple(c) for c in img.reshape(-1, 3)[::7]}
-        assert len(colours) > 10  # walls, fluid and the colour bar
+        assert background[-3:].all()  # ... and stop above the strip: the bar covers none of them
+        bar = strip[:, 112:208].reshape(-1, 3)
+        assert len({tuple(c) for c in bar if c.max() - c.min() > 60}) > 20  # the viridis bar
+        ink = np.all(strip < 90, axis=-1)  # text: the field and unit at the left, t at the right, the bar's ends
+        for columns in (slice(0, 80), slice(240, 320), slice(80, 112), slice(208, 240)):
+            assert ink[:, columns].sum() > 10, columns
     legend = json.loads((result.folder / "frames" / "legend.json").read_text())
     assert legend["renderer"] == renderer and legend["range"] == [0.0, 3.0]
+
+
+def test_frame_text_tells_the_time(tmp_path):
+    """Two frames differ in the strip only where t is written (same field, same range)."""
+    result = run_case("dam_break", tmp_path, "params.a_over_dx=10", "time.end=0.02", "output.frame_interval=0.01",
+                      "output.renderer=gui", "output.image_size=[320, 240]")
+    first, last = (read_png(p)[216:] for p in sorted((result.folder / "frames").glob("frame_*.png"))[::2])
+    changed = np.any(first != last, axis=-1)
+    assert changed[:, 240:].any() and not changed[:, :240].any()

@@ -213,8 +213,9 @@ def output_cost(cfg, scene, solver) -> dict:
 
         def frame():
             state = solver.arrays()
-            values, _, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
-            renderer.render(solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png")
+            values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
+            renderer.render(solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png", cfg.output.color_by,
+                            unit, 0.0)
 
         def snapshot():
             state = solver.checkpoint()
