@@ -2,8 +2,11 @@
 Vulkan driver exists. Particles are coloured by one field over a fixed range (viridis), walls grey. Below the
 particles a strip holds the colour bar, its range at its ends, the field with its unit and the time (text drawn
 with Pillow, which also writes the PNG); the range is stated in ``frames/legend.json`` too. 3-D scenes are drawn
-in an oblique projection (x to the right, y up, z receding at 30 degrees).
+through GGUI's 3-D scene (lit spheres, a camera in front of the box looking at its middle, the walls in the front
+half of the box left out so the fluid shows), or, on ti.GUI, in an oblique projection (x to the right, y up, z
+receding at 30 degrees) with the same walls left out.
 """
+import math
 import json
 from pathlib import Path
 
@@ -20,6 +23,7 @@ _BAR = 64  # colour-bar swatches
 _BAR_SPAN = (0.35, 0.65)  # the bar's ends, as fractions of the image width
 _STRIP = 0.1  # the share of the image height below the particles: colour bar and text
 _OBLIQUE = 0.5 * np.array([np.cos(np.pi / 6), np.sin(np.pi / 6)])
+_FOV = 40.0  # the 3-D camera's vertical field of view, degrees
 
 
 @ti.func
@@ -49,14 +53,7 @@ class FrameRenderer:
         self.scale = 0.96 * min(width / (view_hi[0] - self.view_lo[0]), above / (view_hi[1] - self.view_lo[1]))
         self.offset = 0.5 * (np.array([width, above]) - self.scale * (view_hi - self.view_lo)) + [0.0, self.strip]
         self.radius_px = max(1.0, 0.5 * dx * self.scale)
-        self.xy = ti.Vector.field(2, ti.f32, n_particles)
-        self.rgb = ti.Vector.field(3, ti.f32, n_particles)
-        self.bar_xy = ti.Vector.field(2, ti.f32, _BAR)
-        self.bar_rgb = ti.Vector.field(3, ti.f32, _BAR)
-        self.bar_radius_px = 0.6 * (_BAR_SPAN[1] - _BAR_SPAN[0]) * width / _BAR
-        self._fill_bar(0.5 * self.strip / height)
-        self.font_size = max(9, int(0.42 * self.strip))
-        self.font = _font(self.font_size)
+        self.front_z = 0.5 * (lo[2] + hi[2]) if dim == 3 else 0.0  # 3-D: walls beyond it are left out
         self.window, self.backend = window, "gui"
         if window is not None:
             self.canvas, self.backend = window.get_canvas(), "ggui"
@@ -69,6 +66,36 @@ class FrameRenderer:
                 if renderer == "ggui":
                     raise
                 print(f"[taichi-sph] no Vulkan for GGUI ({err}); frames use Taichi's CPU ti.GUI renderer")
+        self.in_3d = dim == 3 and self.backend == "ggui"
+        self.xy = ti.Vector.field(2, ti.f32, n_particles)
+        self.rgb = ti.Vector.field(3, ti.f32, n_particles)
+        if self.in_3d:
+            self.xyz = ti.Vector.field(3, ti.f32, n_particles)
+            self.radius = ti.field(ti.f32, n_particles)
+            self._camera(lo, hi, 0.5 * dx)
+        self.bar_xy = ti.Vector.field(2, ti.f32, _BAR)
+        self.bar_rgb = ti.Vector.field(3, ti.f32, _BAR)
+        self.bar_radius_px = 0.6 * (_BAR_SPAN[1] - _BAR_SPAN[0]) * width / _BAR
+        self._fill_bar(0.5 * self.strip / height)
+        self.font_size = max(9, int(0.42 * self.strip))
+        self.font = _font(self.font_size)
+
+    def _camera(self, lo, hi, radius: float) -> None:
+        """A camera in front of the box (+z), a little above its middle, at the distance that fits the box."""
+        width, height = self.size
+        centre, extent = 0.5 * (lo + hi), hi - lo
+        tan = math.tan(math.radians(0.5 * _FOV))
+        above = (height - self.strip) / height  # the share of the picture above the strip
+        distance = 0.5 * max(extent[0] / (tan * width / height), extent[1] / (tan * above)) + 0.5 * extent[2]
+        self.scene = self.window.get_scene()
+        self.camera = ti.ui.Camera()
+        eye = centre + np.array([0.0, 0.3 * extent[1], distance])
+        self.camera.position(*eye)
+        self.camera.lookat(*(centre - np.array([0.0, 0.1 * extent[1], 0.0])))
+        self.camera.up(0.0, 1.0, 0.0)
+        self.camera.fov(_FOV)
+        self.light = tuple(eye + np.array([0.0, extent[1], 0.0]))
+        self.radius_3d = radius
 
     def _project(self, x: np.ndarray) -> np.ndarray:
         if self.dim == 2:
@@ -89,10 +116,17 @@ class FrameRenderer:
             x = pos[i]
             px = ti.cast(x[0], ti.f32)
             py = ti.cast(x[1], ti.f32)
+            shown = True
             if ti.static(self.dim == 3):
                 px += ti.cast(x[2], ti.f32) * _OBLIQUE[0]
                 py += ti.cast(x[2], ti.f32) * _OBLIQUE[1]
+                shown = kind[i] != WALL or x[2] < self.front_z
             self.xy[i] = ti.Vector([(ox + scale * (px - vx)) / w, (oy + scale * (py - vy)) / hgt])
+            if not shown:
+                self.xy[i] = ti.Vector([-1.0, -1.0])  # off the picture
+            if ti.static(self.in_3d):
+                self.xyz[i] = ti.cast(x, ti.f32)
+                self.radius[i] = self.radius_3d if shown else 0.0
             self.rgb[i] = ti.Vector([0.6, 0.6, 0.6])
             if kind[i] != WALL:
                 self.rgb[i] = viridis((value[i] - lo) / (hi - lo))
@@ -104,7 +138,15 @@ class FrameRenderer:
                    *self.offset, *self.view_lo, *self.size)
         if self.backend == "ggui":
             self.canvas.set_background_color((1.0, 1.0, 1.0))
-            self.canvas.circles(self.xy, radius=self.radius_px / self.size[1], per_vertex_color=self.rgb)
+            if self.in_3d:
+                self.scene.set_camera(self.camera)
+                self.scene.ambient_light((0.55, 0.55, 0.55))
+                self.scene.point_light(pos=self.light, color=(0.6, 0.6, 0.6))
+                self.scene.particles(self.xyz, radius=self.radius_3d, per_vertex_color=self.rgb,
+                                     per_vertex_radius=self.radius)
+                self.canvas.scene(self.scene)
+            else:
+                self.canvas.circles(self.xy, radius=self.radius_px / self.size[1], per_vertex_color=self.rgb)
             self.canvas.circles(self.bar_xy, radius=self.bar_radius_px / self.size[1], per_vertex_color=self.bar_rgb)
 
     def render(self, pos, kind, value: np.ndarray, value_range, path: Path, field: str, unit: str, t: float) -> None:

@@ -8,6 +8,7 @@ from taichi_sph.output import read_csv
 from taichi_sph.references import front_reference
 
 from helpers import run_case
+from png import read_png
 
 
 def test_front_at_T2_within_10_percent_of_martin_moyce(tmp_path):
@@ -32,6 +33,9 @@ def test_dam_break_3d_runs_and_writes_frames(tmp_path):
     assert len(frames) >= 3
     assert result.metrics["status"] == "ok" and result.metrics["dim"] == 3
     diag = read_csv(result.folder / "diagnostics.csv")
+    img = read_png(frames[-1]).astype(int)
+    fluid = (img.max(axis=-1) - img.min(axis=-1)) > 40  # viridis; walls are grey, background white, text black
+    assert fluid[: int(0.9 * img.shape[0])].mean() > 0.03  # the fluid shows (no wall drawn in front of it)
     released = diag["potential"][0] - diag["potential"][-1]  # the column has started to fall ...
     assert released > 0.01 * diag["potential"][0]
     assert diag["kinetic"][-1] == pytest.approx(released, rel=0.1)  # ... and its potential energy became motion
