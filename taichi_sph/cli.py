@@ -5,7 +5,7 @@ from pathlib import Path
 
 from taichi.lang.exception import TaichiCompilationError
 
-from . import config
+from . import case, config
 from .backend import ARCHS, BackendError
 from .output import OutputError
 
@@ -48,7 +48,7 @@ def parser() -> argparse.ArgumentParser:
 
 def _load(args):
     overrides = list(args.overrides) + ([f"arch={args.arch}"] if args.arch else [])
-    return config.load(args.case, overrides)
+    return case.load(args.case, overrides)
 
 
 def main(argv=None) -> int:
@@ -129,7 +129,7 @@ def _list(folder: Path) -> int:
         return 1
     for f in files:
         try:
-            cfg = config.load(f)
+            cfg = case.load(f)
             summary = (cfg.description.strip().split(". ")[0] if cfg.description else "")
             print(f"{f.stem:24s} {cfg.dim}-D  viscosity {cfg.viscosity.model:12s} {summary}")
         except config.ConfigError as err:

@@ -475,15 +475,20 @@ def from_raw(raw: dict) -> CaseConfig:
     return cfg
 
 
-def load(path: str | Path, overrides: list[str] = ()) -> CaseConfig:
+def load(path: str | Path, overrides: list[str] = (), checks=()) -> CaseConfig:
     """A validated case. Errors read ``FILE:LINE: key.path: what is wrong (the value, what was expected)``.
-    A case may start from another: ``extends: other.yaml`` (relative to its folder), its own keys merged over."""
+    A case may start from another: ``extends: other.yaml`` (relative to its folder), its own keys merged over.
+    ``checks``: more preconditions, functions of the config that raise ConfigError (``case.load`` adds those of
+    the physics behind the config)."""
     raw, lines = _read(Path(path))
     raw = _extend(Path(path), raw)
     for assignment in overrides:
         apply_override(raw, assignment)
     try:
-        return from_raw(raw)
+        cfg = from_raw(raw)
+        for check in checks:
+            check(cfg)
+        return cfg
     except ConfigError as err:
         where = str(err).split(":", 1)[0].strip()
         related = [o for o in overrides if _related(o.split("=", 1)[0].strip(), where)]

@@ -13,6 +13,23 @@ import taichi as ti
 
 from .particles import SERIAL_BELOW
 
+SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
+REACH = 2  # cells per support radius: a particle's neighbours lie within REACH cells of its own
+
+
+def cells_along(length: float, support: float, skin: float) -> int:
+    """Cells along an axis: as many as fit at (support + skin) / REACH wide or more."""
+    return max(1, int(math.floor(REACH * length / (support + skin))))
+
+
+def can_wrap(length: float, support: float, skin: float) -> bool:
+    """A periodic axis needs 2 REACH + 1 distinct cells (a row of the pair loop)."""
+    return cells_along(length, support, skin) >= 2 * REACH + 1
+
+
+def min_periodic_length(support: float, skin: float) -> float:
+    return (2 * REACH + 1) * (support + skin) / REACH
+
 
 @ti.data_oriented
 class CellGrid:
@@ -23,13 +40,13 @@ class CellGrid:
         self.serial = n_particles < SERIAL_BELOW  # the sort's loops run serially (see particles.SERIAL_BELOW)
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
-        self.reach = 2  # cells per support radius: a particle's neighbours lie within `reach` cells of its own
-        ncell = [max(1, int(math.floor(self.reach * length[d] / (support + skin)))) for d in range(dim)]
+        self.reach = REACH
+        ncell = [cells_along(length[d], support, skin) for d in range(dim)]
         self.periodic = tuple(bool(p) for p in periodic)
         for d in range(dim):
-            if self.periodic[d] and ncell[d] < 2 * self.reach + 1:  # a row's cells must be distinct
-                raise ValueError(f"periodic axis {d}: the domain ({length[d]:g}) must span at least 2.5 times the "
-                                 f"kernel support and a margin ({2.5 * (support + skin):g})")
+            if self.periodic[d] and not can_wrap(length[d], support, skin):
+                raise ValueError(f"periodic axis {d}: the domain ({length[d]:g}) must span at least "
+                                 f"{min_periodic_length(support, skin):g}")
         self.ncell = tuple(ncell)
         self.num_cells = int(np.prod(ncell))
         self.lo = ti.Vector(list(map(float, lo)))

@@ -1,6 +1,7 @@
 """Case probes: measurements a case asks for (``probes:`` in its YAML), each written to the run folder and
-``metrics.json``. A probe is made with ``(cfg, solver, folder, resume)`` (on resume it reads back what the run
-wrote so far), has ``record(t, row, state)`` (called at every diagnostics row, first at t = 0) and
+``metrics.json``. A probe states what a case must have for it (``requires(cfg)``: the problem, or None; checked
+when the case is loaded, see ``check``), is made with ``(cfg, solver, folder, resume)`` (on resume it reads back
+what the run wrote so far), has ``record(t, row, state)`` (called at every diagnostics row, first at t = 0) and
 ``finish() -> dict`` (its metrics)."""
 import json
 import math
@@ -10,17 +11,20 @@ import numpy as np
 from . import output, references
 from .config import ConfigError
 from .particles import FLUID
+from .viscosity import effective as effective_viscosity
 
 
 class FrontProbe:
     """Dam-break surge front: Z = (x_front - x_back) / a against T = t sqrt(2 |g| / a), written to front.csv."""
 
+    @staticmethod
+    def requires(cfg):
+        return None if cfg.gravity and any(cfg.gravity) else "the surge-front probe needs gravity"
+
     def __init__(self, cfg, solver, folder, resume):
         self.a, self.half_dx = cfg.probes.front.a, 0.5 * cfg.dx  # the surface lies dx/2 beyond the last centre
         self.x0 = min(b.lo[0] for b in cfg.geometry.fluid)
-        g = np.linalg.norm(cfg.gravity) if cfg.gravity else 0.0
-        if g == 0:
-            raise ConfigError("probes.front: the surge-front probe needs gravity")
+        g = np.linalg.norm(cfg.gravity)
         self.scale = math.sqrt(2.0 * g / self.a)
         self.log = output.CsvLog(folder / "front.csv", append=resume)
         self.T, self.Z = [], []
@@ -48,9 +52,11 @@ class ExtensionalProbe:
     the exact viscous force is 0 and the exact dissipation 2 mu int D:D = 4 mu A0^2 |Omega|. Records the SPH
     dissipation power against it, and max |a_visc| (singular near the free surface, O(mu A0 / h))."""
 
+    @staticmethod
+    def requires(cfg):
+        return None if effective_viscosity(cfg) is not None else "the patch needs a viscous model"
+
     def __init__(self, cfg, solver, folder, resume):
-        if solver.effective is None:
-            raise ConfigError("probes.extensional: the patch needs a viscous model")
         self.A0 = cfg.initial.U
         self.area = sum(float(np.prod(np.subtract(b.hi, b.lo))) for b in cfg.geometry.fluid)
         self.eff, self.h, self.dx = solver.effective, cfg.h, cfg.dx
@@ -79,9 +85,13 @@ class AcousticDecayProbe:
     """Standing acoustic wave in a periodic box: the wave energy E = E_kin + E_int decays as exp(-2 Gamma t) with
     Gamma = (lambda + 2 mu) k^2 / (2 rho0); Gamma is fitted from log E over the run."""
 
+    @staticmethod
+    def requires(cfg):
+        if effective_viscosity(cfg) is None or cfg.initial.type != "acoustic_wave":
+            return "needs a viscous model and initial.type: acoustic_wave"
+        return None
+
     def __init__(self, cfg, solver, folder, resume):
-        if solver.effective is None or cfg.initial.type != "acoustic_wave":
-            raise ConfigError("probes.acoustic_decay: needs a viscous model and initial.type: acoustic_wave")
         lo, hi = solver.domain
         k = 2.0 * math.pi / (hi[0] - lo[0])
         eff = solver.effective
@@ -107,22 +117,25 @@ class ChannelProbe:
     row against the series solution; error = max |u - u_exact| / u_max. Writes channel.csv (t, error) and the
     final profile in profile.csv."""
 
+    @staticmethod
+    def requires(cfg):
+        if effective_viscosity(cfg) is None:
+            return "needs a viscous model"
+        if cfg.probes.channel.flow == "poiseuille" and not cfg.gravity:
+            return "Poiseuille flow needs the body force (gravity: [F, 0])"
+        if cfg.probes.channel.flow != "poiseuille" and not any(w.velocity for w in cfg.geometry.walls):
+            return "Couette flow needs a wall block with a velocity"
+        return None
+
     def __init__(self, cfg, solver, folder, resume):
         spec = cfg.probes.channel
         self.flow, self.L, self.dx = spec.flow, spec.L, cfg.dx
-        if solver.effective is None:
-            raise ConfigError("probes.channel: needs a viscous model")
         self.nu = solver.effective.nu
         if self.flow == "poiseuille":
-            if not cfg.gravity:
-                raise ConfigError("probes.channel: Poiseuille flow needs the body force (gravity: [F, 0])")
             self.F = cfg.gravity[0]
             self.u_max = self.F * self.L**2 / (8.0 * self.nu)
         else:
-            moving = [w.velocity for w in cfg.geometry.walls if w.velocity]
-            if not moving:
-                raise ConfigError("probes.channel: Couette flow needs a wall block with a velocity")
-            self.U = moving[0][0]
+            self.U = [w.velocity for w in cfg.geometry.walls if w.velocity][0][0]
             self.u_max = abs(self.U)
         self.folder = folder
         self.log = output.CsvLog(folder / "channel.csv", append=resume)
@@ -163,9 +176,13 @@ class TaylorGreenProbe:
     viscosity). L1 and Linf of | |v| - |v_exact| | over the exact maximum (PySPH's definition), and the decay rate
     of the kinetic energy (exact 4 nu k^2) fitted over the run."""
 
+    @staticmethod
+    def requires(cfg):
+        if cfg.initial.type != "taylor_green" or effective_viscosity(cfg) is None:
+            return "needs initial.type: taylor_green and a viscous model"
+        return None
+
     def __init__(self, cfg, solver, folder, resume):
-        if cfg.initial.type != "taylor_green" or solver.effective is None:
-            raise ConfigError("probes.taylor_green: needs initial.type: taylor_green and a viscous model")
         lo, hi = solver.domain
         self.k, self.lo, self.U = 2.0 * math.pi / (hi[0] - lo[0]), lo, cfg.initial.U
         self.rate = 2.0 * solver.effective.nu * self.k**2
@@ -201,9 +218,11 @@ class EllipticalDropProbe:
     da/dt = -A a, dA/dt = A^2 (a^2 - b^2) / (a^2 + b^2), a b = R^2. Semi-axes measured as the extent of the fluid
     (+ dx/2) against this ODE (integrated with RK4)."""
 
+    @staticmethod
+    def requires(cfg):
+        return None if cfg.initial.type == "elliptical_drop" else "needs initial.type: elliptical_drop"
+
     def __init__(self, cfg, solver, folder, resume):
-        if cfg.initial.type != "elliptical_drop":
-            raise ConfigError("probes.elliptical_drop: needs initial.type: elliptical_drop")
         block = cfg.geometry.fluid[0]
         self.centre = 0.5 * (np.asarray(block.lo) + np.asarray(block.hi))
         self.R, self.A0 = 0.5 * (block.hi[0] - block.lo[0]), cfg.initial.U
@@ -232,10 +251,14 @@ class StandingWaveProbe:
     exp(-4 nu k^2 t) (Lighthill 1978; Colagrossi et al. 2013), k = 2 pi / wavelength. Fits the decay rate of the
     maxima after the first period against 4 nu k^2 (nu: the model's shear viscosity)."""
 
+    @staticmethod
+    def requires(cfg):
+        if cfg.geometry.fluid[0].wave is None or effective_viscosity(cfg) is None:
+            return "needs geometry.fluid.0.wave and a viscous model"
+        return None
+
     def __init__(self, cfg, solver, folder, resume):
         block = cfg.geometry.fluid[0]
-        if block.wave is None or solver.effective is None:
-            raise ConfigError("probes.standing_wave: needs geometry.fluid.0.wave and a viscous model")
         k = 2.0 * math.pi / block.wave[1]
         g = abs(cfg.gravity[1]) if cfg.gravity else 0.0
         self.expected = 4.0 * solver.effective.nu * k**2
@@ -263,6 +286,14 @@ class StandingWaveProbe:
 PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay": AcousticDecayProbe,
           "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe,
           "standing_wave": StandingWaveProbe}
+
+
+def check(cfg) -> None:
+    """Every probe the case asks for has what it needs."""
+    for name, probe in PROBES.items():
+        problem = probe.requires(cfg) if getattr(cfg.probes, name) else None
+        if problem:
+            raise ConfigError(f"probes.{name}: {problem}")
 
 
 def make_probes(cfg, solver, folder, resume: bool = False):

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import backend
+from . import backend, case
 from . import config as config_mod
 from . import output
 from .probes import make_probes
@@ -371,7 +371,7 @@ def _output_bytes(cfg) -> float:
 def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo=print) -> Path:
     """Frames of a run folder's snapshots, coloured by ``field``, into frames_<field>/ (and an MP4 with ffmpeg)."""
     folder = Path(folder)
-    cfg = config_mod.load(folder / "config.yaml")
+    cfg = case.load(folder / "config.yaml")
     snaps = sorted(folder.glob("snapshots/snap_*.npz")) + sorted(folder.glob("snapshots/final.npz"))
     if not snaps:
         raise config_mod.ConfigError(f"{folder}: no snapshots to draw (set output.snapshot_interval)")
@@ -411,7 +411,7 @@ def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None)
     folder = Path(folder)
     if not (folder / "config.yaml").is_file():
         raise config_mod.ConfigError(f"--resume {folder}: not a run folder (no config.yaml)")
-    cfg = config_mod.load(folder / "config.yaml", list(overrides))
+    cfg = case.load(folder / "config.yaml", list(overrides))
     latest = None
     for path in sorted(folder.glob("snapshots/*.npz")):
         data = output.read_snapshot(path)

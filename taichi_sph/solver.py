@@ -39,7 +39,7 @@ from .body_force import BodyForce
 from .diffusion import DensityDiffusion
 from .eos import StateEquation
 from .kernels import SmoothingKernel
-from .neighbors import CellGrid
+from .neighbors import SKIN, CellGrid
 from .particles import FLUID, Particles
 from .shifting import Shifting
 from .viscosity import REGISTRY, context as viscosity_context, effective as effective_viscosity
@@ -49,7 +49,6 @@ from .saved import SavedState
 from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
-SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
 ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0", "t_comp",
                "dissipated_comp", "diffused_comp")  # *_comp: the compensations of f32 running sums (else 0)

@@ -5,7 +5,7 @@ import sys
 import pytest
 import yaml
 
-from taichi_sph import config
+from taichi_sph import case, config
 from taichi_sph.config import ConfigError
 from taichi_sph.viscosity import REGISTRY as VISCOSITY_MODELS
 
@@ -76,6 +76,29 @@ def test_bad_case_gives_one_clear_line(tmp_path, text, fragments):
     assert message.startswith(f"{path}") and "\n" not in message
     for fragment in fragments:
         assert fragment in message
+
+
+TG = (CASES / "taylor_green.yaml").read_text()
+
+
+@pytest.mark.parametrize("text, fragment", [
+    (set_key(DAM, "probes.taylor_green", True), "probes.taylor_green: needs initial.type: taylor_green"),
+    (set_key(DAM, "gravity", [0.0, 0.0]), "probes.front: the surge-front probe needs gravity"),
+    (set_key(TG, "viscosity", {"model": "none"}), "probes.taylor_green: needs initial.type: taylor_green and a "
+                                                  "viscous model"),
+    (set_key(TG, "params.nx", 10), "domain.hi: periodic axis 0 is 1 long; the neighbour grid needs at least 1.025"),
+])
+def test_check_rejects_what_run_would(tmp_path, text, fragment):
+    """Preconditions of the probes and of the neighbour grid are checked when the case loads, with the line."""
+    path = tmp_path / "case.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError) as info:
+        case.load(path)
+    assert fragment in str(info.value) and str(info.value).startswith(f"{path}:")
+    assert str(info.value).split(":")[1].isdigit()  # FILE:LINE
+    res = subprocess.run([sys.executable, "-m", "taichi_sph", "check", str(path)], capture_output=True, text=True,
+                         cwd=ROOT, timeout=120)
+    assert res.returncode == 1 and fragment in res.stderr and "Traceback" not in res.stderr
 
 
 def test_a_binary_file_is_not_a_case(tmp_path):

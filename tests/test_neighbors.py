@@ -107,5 +107,6 @@ def test_lists_hold_after_moves_within_the_margin(taichi_cpu, dim):
 
 
 def test_periodic_axis_needs_five_cells(taichi_cpu):
-    with pytest.raises(ValueError, match="at least 2.5 times the kernel support"):
+    with pytest.raises(ValueError, match=r"the domain \(0.24\) must span at least 0.25"):  # 2.5 supports of 0.1
         CellGrid(10, 2, [0, 0], [0.24, 1.0], [True, False], 0.1)
+    CellGrid(10, 2, [0, 0], [0.25, 1.0], [True, False], 0.1)  # five cells: enough

@@ -1,0 +1,26 @@
+"""A case ready to run: the validated config and the preconditions of the physics behind it (what each probe
+needs, the shortest periodic axis the neighbour grid can wrap), checked when the case is loaded, so that
+``taichi-sph check`` rejects whatever ``run`` would, with ``FILE:LINE: key.path: what``."""
+from . import config
+from .kernels import Q_MAX
+from .neighbors import SKIN, can_wrap, min_periodic_length
+from .probes import check as check_probes
+
+
+def check_periodic_span(cfg) -> None:
+    support, skin = Q_MAX[cfg.kernel.type] * cfg.h, SKIN * cfg.h
+    for axis, periodic in enumerate(cfg.domain.periodic or []):
+        length = cfg.domain.hi[axis] - cfg.domain.lo[axis]
+        if periodic and not can_wrap(length, support, skin):
+            raise config.ConfigError(
+                f"domain.hi: periodic axis {axis} is {length:g} long; the neighbour grid needs at least "
+                f"{min_periodic_length(support, skin):g} "
+                f"(2.5 kernel supports of {support:g} and a margin): a longer axis or a smaller h")
+
+
+CHECKS = (check_periodic_span, check_probes)
+
+
+def load(path, overrides=()) -> config.CaseConfig:
+    """``config.load`` with the preconditions above."""
+    return config.load(path, overrides, checks=CHECKS)
