@@ -8,6 +8,7 @@ from taichi.lang.exception import TaichiCompilationError
 from . import case, config
 from .backend import ARCHS, BackendError
 from .output import OutputError
+from .viscosity import samples
 
 
 def _case_args(p, optional: bool = False):
@@ -39,7 +40,7 @@ def parser() -> argparse.ArgumentParser:
     fr.add_argument("--mp4", action="store_true", help="assemble frames_<field>/<field>.mp4 where ffmpeg exists")
     ver = sub.add_parser("verify", help="apply each viscous term to an analytic field: error table with orders")
     ver.add_argument("--dim", type=int, nargs="+", default=[2], choices=[2, 3])
-    ver.add_argument("--models", nargs="+", help="default: all (morris, monaghan_gingold, artificial, mg+bulk)")
+    ver.add_argument("--models", nargs="+", help=f"default: all ({', '.join(samples())})")
     ver.add_argument("--resolutions", type=int, nargs="+", help="nx per side (default 32 64 128 in 2-D, 16 24 32 in 3-D)")
     ver.add_argument("--h-over-dx", type=float, help="default 4 in 2-D, 2 in 3-D")
     ver.add_argument("--perturb", type=float, default=0.0, help="random lattice displacement, in dx")
@@ -108,14 +109,15 @@ def _check(cfg) -> int:
 
 
 def _verify(args) -> int:
-    from .verify import MODELS, convergence, format_table
+    from .verify import convergence, format_table
+    models = samples()
     rows = []
     for dim in args.dim:
         resolutions = args.resolutions or ([32, 64, 128] if dim == 2 else [16, 24, 32])
         h_over_dx = args.h_over_dx or (4.0 if dim == 2 else 2.0)
-        for name in args.models or list(MODELS):
-            if name not in MODELS:
-                raise config.ConfigError(f"--models: unknown model {name!r}; known: {', '.join(MODELS)}")
+        for name in args.models or list(models):
+            if name not in models:
+                raise config.ConfigError(f"--models: unknown model {name!r}; known: {', '.join(models)}")
             rows += convergence(name, dim, resolutions, h_over_dx, args.perturb)
     print("relative rms error of a_visc against mu lap(v) + (mu + lambda) grad(div v), periodic unit box")
     print(format_table(rows))

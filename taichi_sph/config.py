@@ -19,6 +19,7 @@ from typing import Any, Literal, Optional
 
 import yaml
 
+from .viscosity import ADDONS as VISCOSITY_ADDONS
 from .viscosity import REGISTRY as VISCOSITY_MODELS
 from .viscosity import bulk as bulk_term
 
@@ -110,7 +111,7 @@ class ShiftingConfig:
 class ViscosityConfig:
     model: A[str, "viscous term: " + ", ".join(VISCOSITY_MODELS)] = "none"
     params: A[Any, "the model's own keys"] = None
-    bulk: A[Optional[bulk_term.Params], "Avalos et al. 2020 bulk term (monaghan_gingold only)"] = None
+    bulk: A[Optional[bulk_term.Params], "Avalos et al. 2020 bulk term (monaghan_gingold only)"] = None  # ADDONS
 
 
 @dataclass
@@ -358,14 +359,16 @@ def _viscosity(value, path: str, names: dict[str, float]) -> ViscosityConfig:
     if model not in VISCOSITY_MODELS:
         raise ConfigError(f"{path}.model: unknown viscous model {model!r}{_suggest(str(model), VISCOSITY_MODELS)}; "
                           f"known models: {', '.join(VISCOSITY_MODELS)}")
-    bulk = value.pop("bulk", None)
-    if bulk is not None:
-        if model != "monaghan_gingold":
-            raise ConfigError(f"{path}.bulk: the bulk term completes the Monaghan-Gingold stress; use it with "
-                              f"model: monaghan_gingold (got {model!r})")
-        bulk = _dataclass(bulk_term.Params, bulk, f"{path}.bulk", names)
+    addons = {}
+    for key, addon in VISCOSITY_ADDONS.items():
+        given = value.pop(key, None)
+        if given is not None:
+            if model != addon.COMPLETES:
+                raise ConfigError(f"{path}.{key}: the {key} term completes the {addon.COMPLETES} stress; use it "
+                                  f"with model: {addon.COMPLETES} (got {model!r})")
+            addons[key] = _dataclass(addon.Params, given, f"{path}.{key}", names)
     params = _dataclass(VISCOSITY_MODELS[model].Params, value, path, names)
-    return ViscosityConfig(model=model, params=params, bulk=bulk)
+    return ViscosityConfig(model=model, params=params, **addons)
 
 
 def _p(path: str, key: str | None = None) -> str:
@@ -407,7 +410,7 @@ def _keep_known_params(section: dict, model) -> None:
     the old model's own parameters go, so the new one starts from its defaults."""
     if model == section.get("model") or model not in VISCOSITY_MODELS:
         return
-    known = {_key(f) for f in dataclasses.fields(VISCOSITY_MODELS[model].Params)} | {"model", "bulk"}
+    known = {_key(f) for f in dataclasses.fields(VISCOSITY_MODELS[model].Params)} | {"model", *VISCOSITY_ADDONS}
     for key in [k for k in section if k not in known]:
         del section[key]
 
@@ -529,8 +532,9 @@ def to_dict(cfg: CaseConfig) -> dict:
     out = _as_dict(cfg)
     visc = out.pop("viscosity")
     out["viscosity"] = {"model": visc["model"], **(visc["params"] or {})}
-    if visc["bulk"] is not None:
-        out["viscosity"]["bulk"] = visc["bulk"]
+    for key in VISCOSITY_ADDONS:
+        if visc[key] is not None:
+            out["viscosity"][key] = visc[key]
     return out
 
 
@@ -638,8 +642,9 @@ def validate(cfg: CaseConfig) -> None:
         raise ConfigError(f"output.color_range: expected [low, high], got {cfg.output.color_range}")
     try:
         VISCOSITY_MODELS[cfg.viscosity.model].check(cfg.viscosity.params, "viscosity")
-        if cfg.viscosity.bulk is not None:
-            bulk_term.check(cfg.viscosity.bulk, "viscosity.bulk")
+        for key, addon in VISCOSITY_ADDONS.items():
+            if getattr(cfg.viscosity, key) is not None:
+                addon.check(getattr(cfg.viscosity, key), f"viscosity.{key}")
     except ValueError as err:
         raise ConfigError(str(err)) from None
 

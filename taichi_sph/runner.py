@@ -15,6 +15,7 @@ from . import output
 from .probes import make_probes
 from .render import FrameRenderer, write_legend
 from .scene import build, check_memory, estimate_count
+from .viscosity import addons_of
 from .solver import Solver
 
 
@@ -58,7 +59,7 @@ def describe(cfg, scene, solver) -> list[str]:
 def viscosity_line(cfg, eff) -> str:
     if eff is None:
         return f"viscosity: {cfg.viscosity.model} (inviscid)"
-    name = cfg.viscosity.model + (" + bulk term (Avalos et al. 2020)" if cfg.viscosity.bulk is not None else "")
+    name = " + ".join([cfg.viscosity.model] + [f"{key} term" for key in addons_of(cfg)])
     text = (f"viscosity: {name}: shear nu = {eff.nu:.4g} m^2/s (mu = {eff.mu:.4g} Pa s), "
             f"second viscosity lambda = {eff.lam:.4g} Pa s, bulk kappa = {eff.kappa:.4g} Pa s")
     re = reynolds(cfg, eff)

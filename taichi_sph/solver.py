@@ -42,8 +42,8 @@ from .kernels import SmoothingKernel
 from .neighbors import SKIN, CellGrid
 from .particles import FLUID, Particles
 from .shifting import Shifting
-from .viscosity import REGISTRY, context as viscosity_context, effective as effective_viscosity
-from .viscosity import bulk as bulk_term
+from .viscosity import effective as effective_viscosity
+from .viscosity import terms as viscous_terms
 from .running import Running
 from .saved import SavedState
 from .walls import AdamiWalls, WallCrossing, WallRepulsion
@@ -102,19 +102,15 @@ class Solver:
         sh = cfg.shifting
         self.shifting = Shifting(sh.R, sh.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, self.p, self.grid,
                                  self.kernel) if sh.type != "none" else None
-        model, ctx = REGISTRY[cfg.viscosity.model], viscosity_context(cfg)
         self.effective = effective_viscosity(cfg)
-        self.viscosity = model.Model(cfg.viscosity.params, ctx, self.p) if model.Model else None
-        self.bulk = bulk_term.Model(cfg.viscosity.bulk, self.effective, ctx, self.p) \
-            if cfg.viscosity.bulk is not None else None
+        self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
         # compile-time switches
         self.has_gravity = self.gravity is not None
         self.conjugate_pressure = cfg.pressure_gradient == "conjugate"
         self.has_diffusion = self.diffusion is not None
         self.check_crossing = self.crossing is not None
         self.has_repulsion = self.repulsion is not None
-        self.has_viscosity = self.viscosity is not None
-        self.has_bulk = self.bulk is not None
+        self.has_viscosity = len(self.viscous) > 0
         self.wall_friction = self.walls is not None and self.walls.no_slip
         self.has_walls = self.walls is not None
         self.has_shifting = self.shifting is not None
@@ -212,13 +208,13 @@ class Solver:
         acc.a -= self.p.mass[j] * pair * grad
         if ti.static(self.has_viscosity):
             if self.p.kind[j] == FLUID:
-                acc.visc += self.viscosity.pair(i, j, dr, r, f, self.p.vel[i] - self.p.vel[j])
-                if ti.static(self.has_bulk):
-                    acc.visc += self.bulk.pair(i, j, dr, r, f, self.bulk.s[j])
+                vij = self.p.vel[i] - self.p.vel[j]
+                for k in ti.static(range(len(self.viscous))):
+                    acc.visc += self.viscous[k].pair(i, j, dr, r, f, vij)
             elif ti.static(self.wall_friction):
-                acc.visc += self.viscosity.pair(i, j, dr, r, f, self.p.vel[i] - self.walls.viscous_velocity(j))
-                if ti.static(self.has_bulk):
-                    acc.visc += self.bulk.pair(i, j, dr, r, f, self.bulk.s[i])
+                vij = self.p.vel[i] - self.walls.viscous_velocity(j)
+                for k in ti.static(range(len(self.viscous))):
+                    acc.visc += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
 
     # ------------------------------------------------------------ passes (loops of the calling kernel)
     @ti.func
@@ -240,8 +236,8 @@ class Solver:
         if ti.static(self.has_diffusion):
             diffusion = self.diffusion.total(i, acc)
         self.p.drho[i] = rho_i * acc.s + diffusion
-        if ti.static(self.has_bulk):
-            self.bulk.s[i] = acc.s
+        for k in ti.static(range(len(self.viscous))):
+            self.viscous[k].continuity(i, acc.s)
         return ti.cast(self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * diffusion, self.real_sum)
 
     @ti.func

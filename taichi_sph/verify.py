@@ -13,6 +13,7 @@ from . import config
 from .runner import init_taichi
 from .scene import build
 from .solver import Solver
+from .viscosity import samples  # every term of the registry, by name
 
 _WAVES = {2: np.array([[1, 1], [-1, 1]]), 3: np.array([[1, 1, 0], [0, 1, 1], [1, 0, 1]])}
 _PHASES = np.array([0.3, 1.1, 2.0])
@@ -63,19 +64,13 @@ def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb
     return cfg.h, float(np.sqrt(np.mean(np.sum((acc - exact) ** 2, axis=1)) / np.mean(np.sum(exact**2, axis=1))))
 
 
-MODELS = {
-    "morris": {"model": "morris", "nu": 0.01},
-    "monaghan_gingold": {"model": "monaghan_gingold", "nu": 0.01},
-    "artificial": {"model": "artificial", "alpha": 0.05},
-    "mg+bulk": {"model": "monaghan_gingold", "nu": 0.01, "bulk": {"kappa": 0.05}},
-}
 
 
 def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: float = 0.0):
     """Rows (model, dim, lattice, nx, h, error, observed order vs the previous row)."""
     rows, prev = [], None
     for nx in resolutions:
-        h, err = operator_error(MODELS[name], dim, nx, h_over_dx, perturb)
+        h, err = operator_error(samples()[name], dim, nx, h_over_dx, perturb)
         order = math.log(prev[1] / err) / math.log(prev[0] / h) if prev else None
         rows.append((name, dim, f"perturbed {perturb:g} dx" if perturb else "regular", nx, h, err, order))
         prev = (h, err)

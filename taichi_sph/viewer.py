@@ -14,20 +14,15 @@ from .runner import COLOR_FIELDS, _view_box, color_values, init_taichi
 from .render import FrameRenderer
 from .scene import build
 from .solver import Solver
-from .viscosity import Context, REGISTRY
+from .viscosity import ADDONS, REGISTRY, context
 
-MODELS = ("artificial", "morris", "monaghan_gingold", "none")
 BATCH = 10  # steps between reads of the clock
 
 
 def viscosity_at(cfg, model: str, nu: float):
-    """The case's viscosity section for ``model`` at shear viscosity nu (artificial: alpha from nu)."""
-    params = REGISTRY[model].Params()
-    if model == "artificial":
-        params.alpha = 2.0 * (cfg.dim + 2) * nu / (cfg.h * cfg.fluid.c0)
-    elif model != "none":
-        params.nu = nu
-    return replace(cfg.viscosity, model=model, params=params, bulk=None)
+    """The case's viscosity section for ``model`` at shear viscosity nu (no addon)."""
+    return replace(cfg.viscosity, model=model, params=REGISTRY[model].at_nu(nu, context(cfg)),
+                   **{key: None for key in ADDONS})
 
 
 class Viewer:
@@ -67,8 +62,8 @@ class Viewer:
             self.field = COLOR_FIELDS[(COLOR_FIELDS.index(self.field) + 1) % len(COLOR_FIELDS)]
             self.echo(f"colour by {self.field}")
         elif key == "m":
-            model = MODELS[(MODELS.index(self.cfg.viscosity.model) + 1) % len(MODELS)] \
-                if self.cfg.viscosity.model in MODELS else MODELS[0]
+            models = tuple(REGISTRY)
+            model = models[(models.index(self.cfg.viscosity.model) + 1) % len(models)]
             nu = self.solver.effective.nu if self.solver.effective is not None else 1e-6
             self._start(replace(self.cfg, viscosity=viscosity_at(self.cfg, model, nu)))
             self.echo(f"viscous model {model} (nu = {nu:.3g} m^2/s), restarted")

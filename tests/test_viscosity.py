@@ -6,9 +6,12 @@ from taichi_sph import config
 from taichi_sph.config import ConfigError
 from taichi_sph.runner import viscosity_line
 from taichi_sph.scene import build
-from taichi_sph.verify import MODELS, convergence, periodic_case, viscous_acceleration
+from taichi_sph.verify import convergence, periodic_case, viscous_acceleration
+from taichi_sph.viscosity import samples
 
 from conftest import CASES
+
+MODELS = samples()  # every viscous term of the registry
 
 CONVERGING = ["morris", "monaghan_gingold", "mg+bulk"]
 

@@ -1,7 +1,8 @@
-"""README's case-key reference, generated from the config types (taichi_sph/config.py).
+"""README's generated tables: the case keys (from the config types, taichi_sph/config.py) and the viscous terms
+(from the registry, taichi_sph/viscosity/).
 
-    python tools/config_reference.py           # print the table
-    python tools/config_reference.py --write   # replace the table in README.md
+    python tools/config_reference.py           # print the tables
+    python tools/config_reference.py --write   # replace them in README.md
 """
 import sys
 from pathlib import Path
@@ -10,14 +11,22 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from taichi_sph.config import reference_markdown  # noqa: E402
+from taichi_sph.viscosity import model_table  # noqa: E402
 
-START, END = "<!-- case-keys:start (tools/config_reference.py --write) -->", "<!-- case-keys:end -->"
+TABLES = {"case-keys": reference_markdown, "viscous-terms": model_table}
+
+
+def markers(name: str):
+    return f"<!-- {name}:start (tools/config_reference.py --write) -->", f"<!-- {name}:end -->"
 
 
 def readme_with_table(text: str) -> str:
-    head, rest = text.split(START, 1)
-    _, tail = rest.split(END, 1)
-    return f"{head}{START}\n{reference_markdown()}\n{END}{tail}"
+    for name, table in TABLES.items():
+        start, end = markers(name)
+        head, rest = text.split(start, 1)
+        _, tail = rest.split(end, 1)
+        text = f"{head}{start}\n{table()}\n{end}{tail}"
+    return text
 
 
 if __name__ == "__main__":
@@ -26,4 +35,5 @@ if __name__ == "__main__":
         readme.write_text(readme_with_table(readme.read_text()))
         print(f"updated {readme}")
     else:
-        print(reference_markdown())
+        for table in TABLES.values():
+            print(table(), end="\n\n")

@@ -1,25 +1,58 @@
-"""Viscous-term registry: ``viscosity.model`` in a case names one module here.
-
-Each module defines ``Params`` (a dataclass of its YAML keys), ``check(params, path)``,
-``effective(params, ctx) -> Effective`` and ``Model`` (a Taichi data-oriented class whose
-``pair(i, j, r_ij, |r_ij|, f, v_ij)`` returns the viscous acceleration of particle i due to j, with f = F(|r_ij|) of
-the smoothing kernel, grad_i W_ij = -r_ij f, computed once per pair), or ``Model = None`` for no term.
+"""Viscous-term registry: ``viscosity.model`` in a case names one module here, and each key of ``ADDONS`` a term
+that completes a model (``viscosity.bulk``). The contract of a module is in ``base.py``; every list of models
+(config, CLI help, viewer, verify, the README's tables) is derived from these two lines.
 """
-from . import artificial, monaghan_gingold, morris, none
-from .base import Context, Effective
+from . import artificial, bulk, monaghan_gingold, morris, none
+from .base import Context, Effective, Term  # noqa: F401 (the contract)
 
 REGISTRY = {"none": none, "artificial": artificial, "morris": morris, "monaghan_gingold": monaghan_gingold}
+ADDONS = {"bulk": bulk}
 
 
 def context(cfg) -> Context:
     return Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0)
 
 
+def addons_of(cfg) -> dict:
+    """The addon terms a validated case uses, by key, with their parameters."""
+    return {key: getattr(cfg.viscosity, key) for key in ADDONS if getattr(cfg.viscosity, key) is not None}
+
+
 def effective(cfg) -> Effective | None:
     """The continuum viscosities (nu, mu, lambda, kappa) of a validated case: its model's, with the second
-    viscosity of the bulk term where the case adds it; None for no viscous term."""
+    viscosity of an addon (the bulk term) where the case adds one; None for no viscous term."""
     ctx = context(cfg)
     eff = REGISTRY[cfg.viscosity.model].effective(cfg.viscosity.params, ctx)
-    if cfg.viscosity.bulk is not None:
-        eff = eff.with_lambda(cfg.viscosity.bulk.second_viscosity(eff.mu, cfg.dim), ctx)
+    for params in addons_of(cfg).values():
+        eff = eff.with_lambda(params.second_viscosity(eff.mu, cfg.dim), ctx)
     return eff
+
+
+def terms(cfg, particles) -> tuple:
+    """The device terms of a case (its model's, then its addons'), each allocating its own fields."""
+    ctx, model = context(cfg), REGISTRY[cfg.viscosity.model]
+    if model.Model is None:
+        return ()
+    eff = effective(cfg)
+    return (model.Model(cfg.viscosity.params, ctx, particles),) + tuple(
+        ADDONS[key].Model(params, eff, ctx, particles) for key, params in addons_of(cfg).items())
+
+
+def samples() -> dict:
+    """verify's cases: every model with a term, and each addon with the model it completes, by name."""
+    out = {name: {"model": name, **module.SAMPLE} for name, module in REGISTRY.items() if module.SAMPLE is not None}
+    for key, addon in ADDONS.items():
+        out[addon.LABEL] = {**out[addon.COMPLETES], key: dict(addon.SAMPLE)}
+    return out
+
+
+def model_table() -> str:
+    """The README's table of viscous terms."""
+    lines = ["| `viscosity.model` | keys | what it computes | lambda | conserves |", "|---|---|---|---|---|"]
+    for name, module in REGISTRY.items():
+        r = module.ROW
+        lines.append(f"| `{name}` | {r.keys} | {r.computes} | {r.lam} | {r.conserves} |")
+    for key, addon in ADDONS.items():
+        r = addon.ROW
+        lines.append(f"| `{addon.COMPLETES}` + `{key}` | {r.keys} | {r.computes} | {r.lam} | {r.conserves} |")
+    return "\n".join(lines)

@@ -12,7 +12,11 @@ from typing import Annotated as A
 
 import taichi as ti
 
-from .base import Effective
+from .base import Effective, Row, Term
+
+SAMPLE = {"alpha": 0.05}
+ROW = Row("`alpha`, `approaching_only`", "Monaghan's artificial viscosity; a Newtonian viscosity with "
+          "`nu = alpha h c0 / (2 (n + 2))` (printed at start)", "mu", "linear and angular momentum")
 
 
 @dataclass
@@ -30,8 +34,12 @@ def effective(params: Params, ctx):
     return Effective.from_nu(params.alpha * ctx.h * ctx.c0 / (2.0 * (ctx.dim + 2)), 1.0, ctx)
 
 
+def at_nu(nu: float, ctx) -> Params:
+    return Params(alpha=2.0 * (ctx.dim + 2) * nu / (ctx.h * ctx.c0))
+
+
 @ti.data_oriented
-class Model:
+class Model(Term):
     def __init__(self, params: Params, ctx, particles):
         self.coef = params.alpha * ctx.h * ctx.c0
         self.xi2 = 0.01 * ctx.h**2

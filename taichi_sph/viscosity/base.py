@@ -1,5 +1,23 @@
-"""What a viscous model states about itself: the scene it sees and its continuum-limit viscosities."""
+"""The contract of a viscous term, and what a term states about itself.
+
+A viscous model is one module, registered by one line in ``viscosity/__init__.py`` (``REGISTRY``); a term that
+completes a model (the bulk term) is registered in ``ADDONS`` and read from ``viscosity.<its key>``. The module has:
+
+- ``Params``: a dataclass of its YAML keys (``typing.Annotated`` with the meaning of each: the README's key table);
+- ``check(params, path)``: raises ValueError naming ``path.key`` for a value out of range;
+- ``effective(params, ctx) -> Effective | None``: its continuum limit, ``rho a = mu lap(v) + (mu + lambda)
+  grad(div v)``, proved by applying the operator to an analytic field (``taichi-sph verify``, tests);
+- ``at_nu(nu, ctx) -> Params``: its keys for a given shear viscosity (the viewer's model switch);
+- ``SAMPLE``: keys for the operator check (``taichi-sph verify``);
+- ``ROW``: its line of the README's model table;
+- ``Model``: None for no term, or a ``Term`` (below) made with ``(params, ctx, particles)`` (an addon: with
+  ``(params, effective, ctx, particles)``), which allocates any per-particle field it needs.
+
+An addon also states ``COMPLETES`` (the model it completes) and ``LABEL`` (its name in ``verify``).
+"""
 from dataclasses import dataclass, replace
+
+import taichi as ti
 
 
 @dataclass(frozen=True)
@@ -35,3 +53,31 @@ class Effective:
 
     def with_lambda(self, lam: float, ctx: Context) -> "Effective":
         return replace(self, **vars(Effective.of(self.mu, lam, ctx)))
+
+
+@dataclass(frozen=True)
+class Row:
+    """A term's line of the README's model table."""
+    keys: str
+    computes: str
+    lam: str
+    conserves: str
+
+
+@ti.data_oriented
+class Term:
+    """The device side of a viscous term; its ``ti.func``s are fused into the solver's passes at compile time.
+
+    ``pair(i, j, r_ij, |r_ij|, f, v_ij)``: the viscous acceleration of fluid particle i due to fluid particle j,
+    with f = F(|r_ij|) of the smoothing kernel (grad_i W_ij = -r_ij f, computed once per pair).
+    ``wall_pair``: the same due to wall particle j, v_ij = v_i - the wall's no-slip velocity (default: ``pair``).
+    ``continuity(i, s_i)``: sees s_i = rhodot_i / rho_i of the density pass of the same step (default: nothing).
+    """
+
+    @ti.func
+    def wall_pair(self, i, j, dr, r, f, vij):
+        return self.pair(i, j, dr, r, f, vij)
+
+    @ti.func
+    def continuity(self, i, s_i):
+        pass

@@ -16,6 +16,14 @@ from typing import Optional
 
 import taichi as ti
 
+from .base import Row, Term
+
+COMPLETES = "monaghan_gingold"  # the model it completes: viscosity: {model: monaghan_gingold, bulk: {...}}
+LABEL = "mg+bulk"
+SAMPLE = {"kappa": 0.05}
+ROW = Row("`kappa` or `lambda`", "Avalos et al. 2020: independent bulk viscosity kappa, `lambda = kappa - 2 mu / n`",
+          "kappa - 2 mu / n", "linear and angular momentum")
+
 
 @dataclass
 class Params:
@@ -33,13 +41,25 @@ def check(params: Params, path: str) -> None:
 
 
 @ti.data_oriented
-class Model:
+class Model(Term):
     def __init__(self, params: Params, effective, ctx, particles):
         self.lambda_sph = effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu
         self.p = particles
-        self.s = ti.field(particles.dtype, particles.n)
+        self.s = ti.field(particles.dtype, particles.n)  # s_i of the density pass
 
     @ti.func
-    def pair(self, i, j, dr, r, f, s_j):
+    def _pair(self, i, j, dr, f, s_j):
         volume_j = self.p.mass[j] / self.p.rho[j]
         return self.lambda_sph / self.p.rho[i] * volume_j * (self.s[i] + s_j) * f * dr
+
+    @ti.func
+    def pair(self, i, j, dr, r, f, vij):
+        return self._pair(i, j, dr, f, self.s[j])
+
+    @ti.func
+    def wall_pair(self, i, j, dr, r, f, vij):
+        return self._pair(i, j, dr, f, self.s[i])  # the wall takes the s of the fluid particle it faces
+
+    @ti.func
+    def continuity(self, i, s_i):
+        self.s[i] = s_i

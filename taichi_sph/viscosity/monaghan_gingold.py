@@ -8,9 +8,14 @@ sign are typos: the constant K above is the one the continuum-limit test proves.
 """
 import taichi as ti
 
+from .base import Row, Term
+from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
 from .physical import check_shear as check
 from .physical import shear_effective
+
+ROW = Row("`nu` or `mu`, optional `bulk`", "Monaghan-Gingold 1983 with K = 2 (n + 2): "
+          "`mu lap(v) + 2 mu grad(div v)`", "mu", "linear and angular momentum")
 
 LAMBDA_OVER_MU = 1.0  # the second viscosity its continuum limit implies
 
@@ -20,7 +25,7 @@ def effective(params: Params, ctx):
 
 
 @ti.data_oriented
-class Model:
+class Model(Term):
     def __init__(self, params: Params, ctx, particles):
         self.k_mu = 2.0 * (ctx.dim + 2) * params.kinematic(ctx.rho0) * ctx.rho0
         self.r2_min = 1e-12 * ctx.h**2  # coincident particles (tensile pairing in lone droplets): no 0/0

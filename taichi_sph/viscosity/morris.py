@@ -8,9 +8,14 @@ r_ab: linear momentum is conserved, angular momentum is not.
 """
 import taichi as ti
 
+from .base import Row, Term
+from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
 from .physical import check_shear as check
 from .physical import shear_effective
+
+ROW = Row("`nu` or `mu`", "Morris et al. 1997: `mu lap(v)`, the incompressible viscous term", "behaves as -mu",
+          "linear momentum only")
 
 LAMBDA_OVER_MU = -1.0  # the second viscosity its continuum limit implies
 
@@ -20,7 +25,7 @@ def effective(params: Params, ctx):
 
 
 @ti.data_oriented
-class Model:
+class Model(Term):
     def __init__(self, params: Params, ctx, particles):
         self.two_mu = 2.0 * params.kinematic(ctx.rho0) * ctx.rho0
         self.p = particles

@@ -1,6 +1,11 @@
 """No viscous term (inviscid)."""
 from dataclasses import dataclass
 
+from .base import Row
+
+SAMPLE = None  # nothing to verify
+ROW = Row("", "inviscid", "", "")
+
 
 @dataclass
 class Params:
@@ -13,6 +18,10 @@ def check(params: Params, path: str) -> None:
 
 def effective(params: Params, ctx):
     return None
+
+
+def at_nu(nu: float, ctx) -> Params:
+    return Params()
 
 
 Model = None

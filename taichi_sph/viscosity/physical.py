@@ -5,6 +5,8 @@ from typing import Optional
 
 from .base import Effective
 
+SAMPLE = {"nu": 0.01}
+
 
 @dataclass
 class ShearViscosity:
@@ -21,6 +23,10 @@ def check_shear(params: ShearViscosity, path: str) -> None:
     value, key = (params.nu, "nu") if params.nu is not None else (params.mu, "mu")
     if value < 0:
         raise ValueError(f"{path}.{key}: expected a number >= 0, got {value}")
+
+
+def at_nu(nu: float, ctx) -> ShearViscosity:
+    return ShearViscosity(nu=nu)
 
 
 def shear_effective(params: ShearViscosity, ctx, lam_over_mu: float) -> Effective:
