@@ -118,7 +118,11 @@ def _verify(args) -> int:
         for name in args.models or list(models):
             if name not in models:
                 raise config.ConfigError(f"--models: unknown model {name!r}; known: {', '.join(models)}")
-            rows += convergence(name, dim, resolutions, h_over_dx, args.perturb)
+            try:
+                rows += convergence(name, dim, resolutions, h_over_dx, args.perturb)
+            except config.ConfigError as err:
+                raise config.ConfigError(f"--resolutions {' '.join(map(str, resolutions))} with --h-over-dx "
+                                         f"{h_over_dx:g}: {err}") from None
     print("relative rms error of a_visc against mu lap(v) + (mu + lambda) grad(div v), periodic unit box")
     print(format_table(rows))
     return 0

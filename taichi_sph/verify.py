@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from . import config
+from . import case, config
 from .runner import init_taichi
 from .scene import build
 from .solver import Solver
@@ -38,7 +38,10 @@ def periodic_case(dim: int, nx: int, h_over_dx: float, viscosity: dict, periodic
            "domain": {"lo": [-pad] * dim, "hi": [1.0 + pad] * dim, "periodic": [periodic] * dim},
            "geometry": {"fluid": [{"lo": [0.0] * dim, "hi": [1.0] * dim}]},
            "viscosity": viscosity, "time": {"end": 1.0}}
-    return config.from_raw(raw)
+    cfg = config.from_raw(raw)
+    if periodic:
+        case.check_periodic_span(cfg)
+    return cfg
 
 
 def viscous_acceleration(cfg, pos: np.ndarray, vel: np.ndarray):

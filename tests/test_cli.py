@@ -73,3 +73,9 @@ def test_the_eta_leaves_out_the_start_up():
     # 25 s of compiling and a first batch to t = 0.1, then 5 s to t = 0.2: 0.3 s of simulated time left take 15 s
     line = _progress(clock, cfg, 7032, 30.0, 200, (25.0, 0.1), 30.0)
     assert line.endswith("ETA 15 s")
+
+
+def test_verify_too_coarse_is_one_line():
+    res = cli("verify", "--models", "morris", "--resolutions", "16")
+    assert res.returncode == 1 and "Traceback" not in res.stderr
+    assert "--resolutions 16 with --h-over-dx 4: domain.hi: periodic axis 0 is 1 long" in res.stderr
