@@ -9,6 +9,7 @@ from . import case, config
 from .backend import ARCHS, BackendError
 from .output import OutputError
 from .viscosity import samples
+from .visuals import COLOR_FIELDS
 
 
 def _case_args(p, optional: bool = False):
@@ -35,7 +36,7 @@ def parser() -> argparse.ArgumentParser:
     view.add_argument("--shots", default=".", help="folder for screenshots (key s)")
     fr = sub.add_parser("frames", help="re-render a run's snapshots with another colouring (and an MP4)")
     fr.add_argument("run_dir")
-    fr.add_argument("--color-by", default="vorticity", choices=["speed", "pressure", "density", "vorticity"])
+    fr.add_argument("--color-by", default="vorticity", choices=COLOR_FIELDS)
     fr.add_argument("--range", type=float, nargs=2, metavar=("LOW", "HIGH"))
     fr.add_argument("--mp4", action="store_true", help="assemble frames_<field>/<field>.mp4 where ffmpeg exists")
     ver = sub.add_parser("verify", help="apply each viscous term to an analytic field: error table with orders")
@@ -64,7 +65,7 @@ def main(argv=None) -> int:
             Viewer(_load(args), Path(args.shots), echo=lambda text: print(text, flush=True)).run()
             return 0
         if args.command == "frames":
-            from .runner import rerender
+            from .visuals import rerender
             rerender(Path(args.run_dir), args.color_by, args.range, args.mp4)
             return 0
         if args.command == "run":

@@ -1,22 +1,22 @@
 """A headless run: config -> scene -> solver -> run folder (frames, diagnostics, snapshots, metrics)."""
 import math
-import shutil
 import signal
-import subprocess
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 
 from . import backend, case
 from . import config as config_mod
 from . import output
+from .monitor import Monitor
 from .probes import make_probes
-from .render import FrameRenderer, write_legend
+from .render import write_legend
 from .scene import build, check_memory, estimate_count
-from .viscosity import addons_of
 from .solver import Solver
+from .solver import make as make_solver  # noqa: F401 (scene and solver of a case, on its backend)
+from .viscosity import addons_of
+from .visuals import color_values, renderer_for
 
 
 class SimulationError(RuntimeError):
@@ -25,12 +25,6 @@ class SimulationError(RuntimeError):
 
 def init_taichi(cfg) -> None:
     backend.init(cfg.arch, cfg.precision)
-
-
-def make_solver(cfg):
-    init_taichi(cfg)
-    scene = build(cfg)
-    return scene, Solver(cfg, scene)
 
 
 def describe(cfg, scene, solver) -> list[str]:
@@ -98,34 +92,6 @@ class _Schedule:
         return True
 
 
-def _view_box(cfg, scene):
-    """The frame shows the initial particles (tank and fluid) with a margin, or the whole periodic domain."""
-    if any(scene.periodic):
-        return scene.lo, scene.hi
-    lo, hi = scene.pos.min(axis=0), scene.pos.max(axis=0)
-    margin = 0.05 * (hi - lo).max()
-    return lo - margin, hi + margin
-
-
-COLOR_FIELDS = ("speed", "pressure", "density", "vorticity")
-
-
-def color_values(cfg, solver, state, field: str, value_range=None):
-    """Values, unit and colour range of a field; the default ranges follow from c0 (design Mach 0.1)."""
-    u = 0.1 * cfg.fluid.c0
-    if field == "speed":
-        values, unit, default = np.linalg.norm(state["vel"], axis=1), "m/s", (0.0, u)
-    elif field == "pressure":
-        values, unit, default = solver.pressure(state["rho"]), "Pa", (0.0, cfg.fluid.rho0 * u**2)
-    elif field == "density":
-        values, unit, default = state["rho"], "kg/m^3", (0.99 * cfg.fluid.rho0, 1.01 * cfg.fluid.rho0)
-    else:
-        values, unit = solver.vorticity(), "1/s"
-        scale = float(np.percentile(np.abs(values), 99)) or 1.0
-        default = (-scale, scale) if cfg.dim == 2 else (0.0, scale)
-    return values, unit, value_range or default
-
-
 class LazyState(dict):
     """The solver's state by name, read from the device when first asked for (most diagnostics rows need none)."""
 
@@ -136,42 +102,6 @@ class LazyState(dict):
     def __missing__(self, name):
         self.update(self.solver.arrays())
         return self[name]
-
-
-class EnergyBudget:
-    """E_kin + E_pot + E_int - (viscous work) - (delta-SPH work) is constant for a closed system without inflow
-    or moving walls: its drift over the energy that moved (max E_kin, max |E_pot - E_pot(0)|) is the closure."""
-
-    def __init__(self, previous: Path | None = None):
-        self.rows = []
-        if previous is not None:
-            old = output.read_csv(previous)
-            self.rows = [{k: float(old[k][n]) for k in ("budget", "kinetic", "potential")}
-                         for n in range(len(old["t"]))]
-
-    def record(self, row: dict) -> None:
-        self.rows.append({k: row[k] for k in ("budget", "kinetic", "potential")})
-
-    def _scale(self) -> float:
-        first = self.rows[0]
-        return max(max(r["kinetic"] for r in self.rows),
-                   max(abs(r["potential"] - first["potential"]) for r in self.rows), 1e-300)
-
-    def growth_error(self, limit: float, t: float):
-        """A message when the budget has gained more than ``limit`` times the energy that moved: energy created
-        by an instability (an unstable time step, say), which no physical term can supply."""
-        gain = (self.rows[-1]["budget"] - self.rows[0]["budget"]) / self._scale()
-        if gain > limit:
-            return (f"the energy budget grew by {gain:.3g} x the energy that moved (stop_if.energy_growth = "
-                    f"{limit:g}) at t = {t:.6g}: an instability")
-        return None
-
-    def finish(self) -> dict:
-        if not self.rows:
-            return {}
-        scale = self._scale()
-        return {"energy_budget_closure": abs(self.rows[-1]["budget"] - self.rows[0]["budget"]) / scale,
-                "energy_scale": scale}
 
 
 class Run:
@@ -198,10 +128,9 @@ class Run:
                                         if self.resumed else ""))
         self.renderer = None
         if cfg.output.frame_interval is not None:
-            self.renderer = FrameRenderer(len(self.scene.pos), cfg.dim, *_view_box(cfg, self.scene), cfg.dx,
-                                          cfg.output.image_size, cfg.output.renderer)
+            self.renderer = renderer_for(cfg, self.scene)
         self.diag = output.CsvLog(folder / "diagnostics.csv", append=self.resumed)
-        self.budget = EnergyBudget(folder / "diagnostics.csv" if self.resumed else None)
+        self.monitor = Monitor(cfg, self.solver, folder / "diagnostics.csv" if self.resumed else None)
         self.probes = make_probes(cfg, self.solver, folder, resume=self.resumed)
         self.signal = None
 
@@ -287,9 +216,7 @@ class Run:
         solver = self.solver
         row = solver.diagnostics()
         self.diag.write(row)
-        self.budget.record(row)
-        self.error = solver.health() or _limits_crossed(self.cfg.stop_if, solver.row_clock, row) or \
-            self.budget.growth_error(self.cfg.stop_if.energy_growth, row["t"])
+        self.error = self.monitor.check(row)
         if self.error:
             return
         solver.keep_good()
@@ -331,7 +258,7 @@ class Run:
         if solver.effective is not None:
             metrics.update(nu=solver.effective.nu, mu=solver.effective.mu, lambda_=solver.effective.lam,
                            kappa=solver.effective.kappa, Re=reynolds(cfg, solver.effective))
-        metrics.update(self.budget.finish())
+        metrics.update(self.monitor.finish())
         for probe in self.probes:
             metrics.update(probe.finish())
         if self.error:
@@ -369,44 +296,6 @@ def _output_bytes(cfg) -> float:
     return snaps * 2 * n * 50 * cfg.dim + frames * 2e5
 
 
-def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo=print) -> Path:
-    """Frames of a run folder's snapshots, coloured by ``field``, into frames_<field>/ (and an MP4 with ffmpeg)."""
-    folder = Path(folder)
-    cfg = case.load(folder / "config.yaml")
-    snaps = sorted(folder.glob("snapshots/snap_*.npz")) + sorted(folder.glob("snapshots/final.npz"))
-    if not snaps:
-        raise config_mod.ConfigError(f"{folder}: no snapshots to draw (set output.snapshot_interval)")
-    scene, solver = make_solver(cfg)
-    renderer = FrameRenderer(len(scene.pos), cfg.dim, *_view_box(cfg, scene), cfg.dx, cfg.output.image_size,
-                             cfg.output.renderer)
-    out = folder / f"frames_{field}"
-    k = 0
-    for path in snaps:
-        data = output.read_snapshot(path)
-        if data is None:
-            echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
-            continue
-        solver.restore(data)
-        values, unit, vrange = color_values(cfg, solver, solver.arrays(), field, value_range)
-        if k == 0:
-            write_legend(out, field, unit, vrange, renderer.backend)
-            value_range = vrange  # one range for the whole sequence
-        renderer.render(solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png", field, unit,
-                        float(data["t"]))
-        k += 1
-    echo(f"{k} frames in {out}")
-    if mp4:
-        ffmpeg = shutil.which("ffmpeg")
-        if ffmpeg is None:
-            echo("no ffmpeg on this machine: no MP4 (the PNG frames are there)")
-        else:
-            subprocess.run([ffmpeg, "-y", "-loglevel", "error", "-framerate", "10", "-i", str(out / "frame_%05d.png"),
-                            "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(out / f"{field}.mp4")],
-                           check=True)
-            echo(f"movie: {out / f'{field}.mp4'}")
-    return out
-
-
 def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None) -> RunResult:
     """Continue a run from its latest snapshot, writing on into the same folder."""
     folder = Path(folder)
@@ -425,16 +314,6 @@ def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None)
     init_taichi(cfg)
     job = Run(cfg, folder, echo, resume_from=latest[1])
     return job.finish(job.loop(max_steps))
-
-
-def _limits_crossed(stop, clock, row):
-    if row["max_density_deviation"] > stop.density_deviation:
-        return (f"density deviation {row['max_density_deviation']:.3g} exceeds stop_if.density_deviation = "
-                f"{stop.density_deviation:g} at t = {clock.t:.6g}")
-    if clock.dt_limit != "fixed" and clock.steps > 0 and clock.dt < stop.dt_fraction * clock.dt0:
-        return (f"time step collapsed to {clock.dt:.3g} s (initial {clock.dt0:.3g} s, limited by "
-                f"{clock.dt_limit}) at t = {clock.t:.6g}")
-    return None
 
 
 def _progress(clock, cfg, n_total: int, wall: float, steps: int, since, now: float) -> str:

@@ -41,6 +41,7 @@ from .eos import StateEquation
 from .kernels import SmoothingKernel
 from .neighbors import SKIN, CellGrid
 from .particles import FLUID, Particles
+from .scene import build
 from .shifting import Shifting
 from .viscosity import effective as effective_viscosity
 from .viscosity import terms as viscous_terms
@@ -52,6 +53,8 @@ LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
 ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0", "t_comp",
                "dissipated_comp", "diffused_comp")  # *_comp: the compensations of f32 running sums (else 0)
+EXTREMES = ("max_speed", "max_acceleration")  # what the dt rule reads, by name: self.extremes[_X["max_speed"]]
+_X = {name: k for k, name in enumerate(EXTREMES)}
 COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite k, else 4 n
 
 
@@ -116,7 +119,7 @@ class Solver:
         self.has_shifting = self.shifting is not None
         self.diffusivity = self.effective.diffusivity if self.effective is not None else 0.0
 
-        self.extremes = ti.field(dtype, 2)  # max |v|, max |a| over fluid, at the end of the last step
+        self.extremes = ti.field(dtype, len(EXTREMES))  # over fluid, at the end of the last step
         # sums and clocks: f64 where the backend has it, else f32 (compensated where they run over the whole run)
         has_f64 = backend.has_f64()
         real = ti.f64 if has_f64 else ti.f32
@@ -149,6 +152,7 @@ class Solver:
                                           **(self.diffusion.accumulator() if self.has_diffusion else {}))
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
                                      p_i=dtype, inv_rho_i=dtype, **extra)
+        self.ParticleSums = ti.types.struct(power=real, wall_energy=real)  # a particle's share of the pass's sums
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         # fields read after a sort before they are recomputed: drho (the next step's density prediction), the
         # renormalised density gradient of the last force pass (by the next density pass), and acc after shifting
@@ -249,14 +253,14 @@ class Solver:
             if self.p.kind[i] == FLUID:
                 sums = self._acceleration(i)
                 if ti.static(self.has_viscosity):
-                    self.power[None] += sums[0]
+                    self.power[None] += sums.power
                 if ti.static(self.has_repulsion):
-                    if sums[1] > 0.0:
-                        self.repulsion.energy[None] += sums[1]
+                    if sums.wall_energy > 0.0:
+                        self.repulsion.energy[None] += sums.wall_energy
 
     @ti.func
     def _acceleration(self, i):
-        """acc_i; returns (m_i v_i . a_visc_i, m_i phi_i): its viscous power and wall-repulsion energy."""
+        """acc_i; returns its viscous power m_i v_i . a_visc_i and wall-repulsion energy m_i phi_i, by name."""
         rho_i = self.p.rho[i]
         zero = self.p.pos[i] * 0.0
         acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), inv_rho_i=1.0 / rho_i)  # L, g, phi: 0
@@ -269,9 +273,9 @@ class Solver:
         if ti.static(self.has_gravity):
             a += self.gravity.value()
         self.p.acc[i] = a
-        out = ti.Vector([self.p.mass[i] * self.p.vel[i].dot(acc.visc), 0.0], self.real_sum)
+        out = self.ParticleSums(power=self.p.mass[i] * self.p.vel[i].dot(acc.visc), wall_energy=0.0)
         if ti.static(self.has_repulsion):
-            out[1] = self.p.mass[i] * acc.phi
+            out.wall_energy = self.p.mass[i] * acc.phi
         return out
 
     @ti.func
@@ -334,15 +338,15 @@ class Solver:
     @ti.func
     def _end_kick(self):
         """The second half kick, and max |v|, max |a| for the next step's dt (and the shift)."""
-        self.extremes[0] = 0.0
-        self.extremes[1] = 0.0
+        for k in ti.static(range(len(EXTREMES))):
+            self.extremes[k] = 0.0
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
             if self.p.kind[i] == FLUID:
                 v = self.p.vel[i] + 0.5 * self.dt_step[None] * self.p.acc[i]
                 self.p.vel[i] = v
-                _raise(self.extremes, 0, v.norm())
-                _raise(self.extremes, 1, self.p.acc[i].norm())
+                _raise(self.extremes, ti.static(_X["max_speed"]), v.norm())
+                _raise(self.extremes, ti.static(_X["max_acceleration"]), self.p.acc[i].norm())
 
     @ti.func
     def _finish(self):
@@ -358,7 +362,7 @@ class Solver:
     @ti.func
     def _shift(self):
         if ti.static(self.has_shifting):
-            self.shifting.apply(self.extremes[0] * ti.cast(self.dt_step[None] > 0.0, self.p.dtype))
+            self.shifting.apply(self.extremes[ti.static(_X["max_speed"])] * ti.cast(self.dt_step[None] > 0.0, self.p.dtype))
 
     def _phases(self):
         """The step as (part, func): each func's loops are top-level loops of the one step kernel."""
@@ -413,19 +417,19 @@ class Solver:
             dt = self.dt_fixed[None]
             limit = ti.static(LIMITS.index("fixed"))
         else:
-            dt = self.cfl * self.h / (self.c0 + self.extremes[0])
+            vmax, amax = self.extremes[ti.static(_X["max_speed"])], self.extremes[ti.static(_X["max_acceleration"])]
+            dt = self.cfl * self.h / (self.c0 + vmax)
             if ti.static(self.diffusivity > 0):
                 viscous = self.viscous_factor * self.h**2 / self.diffusivity
                 if viscous < dt:
                     dt, limit = viscous, ti.static(LIMITS.index("viscous"))
-            if self.extremes[1] > 0:
-                force = self.force_factor * ti.sqrt(self.h / self.extremes[1])
+            if amax > 0:
+                force = self.force_factor * ti.sqrt(self.h / amax)
                 if force < dt:
                     dt, limit = force, ti.static(LIMITS.index("force"))
             # no particle moves farther than the cells' margin m in half a step: dt/2 (|v|max + dt/2 |a|max) <= m
             m = self.grid.margin
-            vmax = self.extremes[0]
-            moves = 4.0 * m / (vmax + ti.sqrt(vmax * vmax + 4.0 * self.extremes[1] * m))
+            moves = 4.0 * m / (vmax + ti.sqrt(vmax * vmax + 4.0 * amax * m))
             if moves < dt:
                 dt, limit = moves, ti.static(LIMITS.index("neighbours"))
         return dt, limit
@@ -645,3 +649,10 @@ class Solver:
             k = int(np.argmax(out))
             return f"particle {k} left the domain [{lo}, {hi}] at position {pos[k]} (t = {t:.6g})"
         return None
+
+
+def make(cfg):
+    """The scene and the solver of a validated case, on the backend it names."""
+    backend.init(cfg.arch, cfg.precision)
+    scene = build(cfg)
+    return scene, Solver(cfg, scene)

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import taichi as ti
 
-from .runner import COLOR_FIELDS, _view_box, color_values, init_taichi
-from .render import FrameRenderer
+from .runner import init_taichi
+from .visuals import COLOR_FIELDS, color_values, renderer_for
 from .scene import build
 from .solver import Solver
 from .viscosity import ADDONS, REGISTRY, context
@@ -40,8 +40,7 @@ class Viewer:
         self.scene = build(cfg)
         self.solver = Solver(cfg, self.scene)
         self.initial = self.solver.checkpoint()
-        self.renderer = FrameRenderer(len(self.scene.pos), cfg.dim, *_view_box(cfg, self.scene), cfg.dx,
-                                      cfg.output.image_size, window=self.window)
+        self.renderer = renderer_for(cfg, self.scene, window=self.window)
         self.diag = self.solver.diagnostics()
 
     # ------------------------------------------------------------ keys

@@ -33,8 +33,8 @@ sys.path.insert(0, str(ROOT))
 from taichi_sph import config, output  # noqa: E402
 from taichi_sph.backend import ARCHS  # noqa: E402
 from taichi_sph.fields import reachable_fields  # noqa: E402
-from taichi_sph.render import FrameRenderer  # noqa: E402
-from taichi_sph.runner import _view_box, color_values, make_solver  # noqa: E402
+from taichi_sph.solver import make as make_solver  # noqa: E402
+from taichi_sph.visuals import color_values, renderer_for  # noqa: E402
 
 
 def dam_break(n_target: float, dim: int, h_over_dx: float):
@@ -208,8 +208,7 @@ def bench(name: str, args):
 
 def output_cost(cfg, scene, solver) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
-        renderer = FrameRenderer(len(scene.pos), cfg.dim, *_view_box(cfg, scene), cfg.dx, cfg.output.image_size,
-                                 cfg.output.renderer)
+        renderer = renderer_for(cfg, scene)
 
         def frame():
             state = solver.arrays()

@@ -1,0 +1,68 @@
+"""Blow-up detection in one place: the solver's health flags (non-finite values, particles leaving the domain,
+wall crossings), the limits of ``stop_if`` (density deviation, dt collapse) and the growth of the energy budget."""
+from pathlib import Path
+
+from . import output
+
+
+class Monitor:
+    """Checks each diagnostics row; the first problem found is the run's error."""
+
+    def __init__(self, cfg, solver, previous: Path | None = None):
+        self.stop, self.solver = cfg.stop_if, solver
+        self.budget = EnergyBudget(previous)
+
+    def check(self, row: dict):
+        """None while the state of ``row`` (the solver's last ``diagnostics``) is usable, else what went wrong."""
+        self.budget.record(row)
+        return self.solver.health() or limits_crossed(self.stop, self.solver.row_clock, row) or \
+            self.budget.growth_error(self.stop.energy_growth, row["t"])
+
+    def finish(self) -> dict:
+        return self.budget.finish()
+
+
+def limits_crossed(stop, clock, row):
+    if row["max_density_deviation"] > stop.density_deviation:
+        return (f"density deviation {row['max_density_deviation']:.3g} exceeds stop_if.density_deviation = "
+                f"{stop.density_deviation:g} at t = {clock.t:.6g}")
+    if clock.dt_limit != "fixed" and clock.steps > 0 and clock.dt < stop.dt_fraction * clock.dt0:
+        return (f"time step collapsed to {clock.dt:.3g} s (initial {clock.dt0:.3g} s, limited by "
+                f"{clock.dt_limit}) at t = {clock.t:.6g}")
+    return None
+
+
+class EnergyBudget:
+    """E_kin + E_pot + E_int - (viscous work) - (delta-SPH work) is constant for a closed system without inflow
+    or moving walls: its drift over the energy that moved (max E_kin, max |E_pot - E_pot(0)|) is the closure."""
+
+    def __init__(self, previous: Path | None = None):
+        self.rows = []
+        if previous is not None:
+            old = output.read_csv(previous)
+            self.rows = [{k: float(old[k][n]) for k in ("budget", "kinetic", "potential")}
+                         for n in range(len(old["t"]))]
+
+    def record(self, row: dict) -> None:
+        self.rows.append({k: row[k] for k in ("budget", "kinetic", "potential")})
+
+    def _scale(self) -> float:
+        first = self.rows[0]
+        return max(max(r["kinetic"] for r in self.rows),
+                   max(abs(r["potential"] - first["potential"]) for r in self.rows), 1e-300)
+
+    def growth_error(self, limit: float, t: float):
+        """A message when the budget has gained more than ``limit`` times the energy that moved: energy created
+        by an instability (an unstable time step, say), which no physical term can supply."""
+        gain = (self.rows[-1]["budget"] - self.rows[0]["budget"]) / self._scale()
+        if gain > limit:
+            return (f"the energy budget grew by {gain:.3g} x the energy that moved (stop_if.energy_growth = "
+                    f"{limit:g}) at t = {t:.6g}: an instability")
+        return None
+
+    def finish(self) -> dict:
+        if not self.rows:
+            return {}
+        scale = self._scale()
+        return {"energy_budget_closure": abs(self.rows[-1]["budget"] - self.rows[0]["budget"]) / scale,
+                "energy_scale": scale}

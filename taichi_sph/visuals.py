@@ -1,0 +1,82 @@
+"""What a person sees of a run: the colouring of the particles (field, unit, range), the view box of the frames,
+the renderer of a case, and frames drawn anew from a run's snapshots."""
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from . import case, config, output
+from . import solver as solver_mod
+from .render import FrameRenderer, write_legend
+
+
+def view_box(cfg, scene):
+    """The frame shows the initial particles (tank and fluid) with a margin, or the whole periodic domain."""
+    if any(scene.periodic):
+        return scene.lo, scene.hi
+    lo, hi = scene.pos.min(axis=0), scene.pos.max(axis=0)
+    margin = 0.05 * (hi - lo).max()
+    return lo - margin, hi + margin
+
+
+COLOR_FIELDS = ("speed", "pressure", "density", "vorticity")
+
+
+def color_values(cfg, solver, state, field: str, value_range=None):
+    """Values, unit and colour range of a field; the default ranges follow from c0 (design Mach 0.1)."""
+    u = 0.1 * cfg.fluid.c0
+    if field == "speed":
+        values, unit, default = np.linalg.norm(state["vel"], axis=1), "m/s", (0.0, u)
+    elif field == "pressure":
+        values, unit, default = solver.pressure(state["rho"]), "Pa", (0.0, cfg.fluid.rho0 * u**2)
+    elif field == "density":
+        values, unit, default = state["rho"], "kg/m^3", (0.99 * cfg.fluid.rho0, 1.01 * cfg.fluid.rho0)
+    else:
+        values, unit = solver.vorticity(), "1/s"
+        scale = float(np.percentile(np.abs(values), 99)) or 1.0
+        default = (-scale, scale) if cfg.dim == 2 else (0.0, scale)
+    return values, unit, value_range or default
+
+
+def renderer_for(cfg, scene, window=None) -> FrameRenderer:
+    """The case's frame renderer (offscreen, or into a shown ``window``)."""
+    return FrameRenderer(len(scene.pos), cfg.dim, *view_box(cfg, scene), cfg.dx, cfg.output.image_size,
+                         cfg.output.renderer, window=window)
+
+
+def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo=print) -> Path:
+    """Frames of a run folder's snapshots, coloured by ``field``, into frames_<field>/ (and an MP4 with ffmpeg)."""
+    folder = Path(folder)
+    cfg = case.load(folder / "config.yaml")
+    snaps = sorted(folder.glob("snapshots/snap_*.npz")) + sorted(folder.glob("snapshots/final.npz"))
+    if not snaps:
+        raise config.ConfigError(f"{folder}: no snapshots to draw (set output.snapshot_interval)")
+    scene, solver = solver_mod.make(cfg)
+    renderer = renderer_for(cfg, scene)
+    out = folder / f"frames_{field}"
+    k = 0
+    for path in snaps:
+        data = output.read_snapshot(path)
+        if data is None:
+            echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
+            continue
+        solver.restore(data)
+        values, unit, vrange = color_values(cfg, solver, solver.arrays(), field, value_range)
+        if k == 0:
+            write_legend(out, field, unit, vrange, renderer.backend)
+            value_range = vrange  # one range for the whole sequence
+        renderer.render(solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png", field, unit,
+                        float(data["t"]))
+        k += 1
+    echo(f"{k} frames in {out}")
+    if mp4:
+        ffmpeg = shutil.which("ffmpeg")
+        if ffmpeg is None:
+            echo("no ffmpeg on this machine: no MP4 (the PNG frames are there)")
+        else:
+            subprocess.run([ffmpeg, "-y", "-loglevel", "error", "-framerate", "10", "-i", str(out / "frame_%05d.png"),
+                            "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(out / f"{field}.mp4")],
+                           check=True)
+            echo(f"movie: {out / f'{field}.mp4'}")
+    return out
