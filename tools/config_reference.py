@@ -1,4 +1,4 @@
-"""README's generated tables: the case keys (from the config types, taichi_sph/config.py) and the viscous terms
+"""README's generated tables: the case keys (from the config types, taichi_sph/config/schema.py) and the viscous terms
 (from the registry, taichi_sph/viscosity/).
 
     python tools/config_reference.py           # print the tables
