@@ -11,7 +11,7 @@ import numpy as np
 from . import output, references
 from .config import ConfigError
 from .particles import FLUID
-from .viscosity import effective as effective_viscosity
+from .resolved import resolve
 
 
 class FrontProbe:
@@ -54,12 +54,12 @@ class ExtensionalProbe:
 
     @staticmethod
     def requires(cfg):
-        return None if effective_viscosity(cfg) is not None else "the patch needs a viscous model"
+        return None if resolve(cfg).effective is not None else "the patch needs a viscous model"
 
     def __init__(self, cfg, solver, folder, resume):
         self.A0 = cfg.initial.U
         self.area = sum(float(np.prod(np.subtract(b.hi, b.lo))) for b in cfg.geometry.fluid)
-        self.eff, self.h, self.dx = solver.effective, cfg.h, cfg.dx
+        self.eff, self.h, self.dx = solver.physics.effective, cfg.h, cfg.dx
         self.metrics = None
         if resume:  # measured at t = 0 by the first part of the run
             old = json.loads((folder / "metrics.json").read_text())
@@ -87,14 +87,14 @@ class AcousticDecayProbe:
 
     @staticmethod
     def requires(cfg):
-        if effective_viscosity(cfg) is None or cfg.initial.type != "acoustic_wave":
+        if resolve(cfg).effective is None or cfg.initial.type != "acoustic_wave":
             return "needs a viscous model and initial.type: acoustic_wave"
         return None
 
     def __init__(self, cfg, solver, folder, resume):
         lo, hi = solver.domain
         k = 2.0 * math.pi / (hi[0] - lo[0])
-        eff = solver.effective
+        eff = solver.physics.effective
         self.expected = (eff.lam + 2.0 * eff.mu) * k**2 / (2.0 * cfg.fluid.rho0)
         self.t, self.E = [], []
         if resume:
@@ -119,7 +119,7 @@ class ChannelProbe:
 
     @staticmethod
     def requires(cfg):
-        if effective_viscosity(cfg) is None:
+        if resolve(cfg).effective is None:
             return "needs a viscous model"
         if cfg.probes.channel.flow == "poiseuille" and not cfg.gravity:
             return "Poiseuille flow needs the body force (gravity: [F, 0])"
@@ -130,7 +130,7 @@ class ChannelProbe:
     def __init__(self, cfg, solver, folder, resume):
         spec = cfg.probes.channel
         self.flow, self.L, self.dx = spec.flow, spec.L, cfg.dx
-        self.nu = solver.effective.nu
+        self.nu = solver.physics.effective.nu
         if self.flow == "poiseuille":
             self.F = cfg.gravity[0]
             self.u_max = self.F * self.L**2 / (8.0 * self.nu)
@@ -178,14 +178,14 @@ class TaylorGreenProbe:
 
     @staticmethod
     def requires(cfg):
-        if cfg.initial.type != "taylor_green" or effective_viscosity(cfg) is None:
+        if cfg.initial.type != "taylor_green" or resolve(cfg).effective is None:
             return "needs initial.type: taylor_green and a viscous model"
         return None
 
     def __init__(self, cfg, solver, folder, resume):
         lo, hi = solver.domain
         self.k, self.lo, self.U = 2.0 * math.pi / (hi[0] - lo[0]), lo, cfg.initial.U
-        self.rate = 2.0 * solver.effective.nu * self.k**2
+        self.rate = 2.0 * solver.physics.effective.nu * self.k**2
         self.log = output.CsvLog(folder / "taylor_green.csv", append=resume)
         self.rows = []
         if resume:
@@ -253,7 +253,7 @@ class StandingWaveProbe:
 
     @staticmethod
     def requires(cfg):
-        if cfg.geometry.fluid[0].wave is None or effective_viscosity(cfg) is None:
+        if cfg.geometry.fluid[0].wave is None or resolve(cfg).effective is None:
             return "needs geometry.fluid.0.wave and a viscous model"
         return None
 
@@ -261,7 +261,7 @@ class StandingWaveProbe:
         block = cfg.geometry.fluid[0]
         k = 2.0 * math.pi / block.wave[1]
         g = abs(cfg.gravity[1]) if cfg.gravity else 0.0
-        self.expected = 4.0 * solver.effective.nu * k**2
+        self.expected = 4.0 * solver.physics.effective.nu * k**2
         self.period = 2.0 * math.pi / math.sqrt(g * k * math.tanh(k * (block.hi[1] - block.lo[1])))
         self.t, self.E = [], []
         if resume:

@@ -33,17 +33,17 @@ def describe(cfg, scene, solver) -> list[str]:
              f"dx = {cfg.dx:.4g} m, h = {cfg.h:.4g} m ({cfg.kernel.type}), {cfg.precision}, arch {cfg.arch}",
              f"state equation p = c0^2 (rho - rho0) + p_b: c0 = {cfg.fluid.c0:g} m/s, rho0 = {cfg.fluid.rho0:g}, "
              f"p_b = {cfg.fluid.p_b:g}"]
-    physics = []
-    if solver.has_gravity:
+    resolved, physics = solver.physics, []
+    if resolved.has("gravity"):
         physics.append(f"gravity {cfg.gravity}")
-    if solver.walls is not None:
+    if resolved.has("walls"):
         physics.append(f"Adami walls ({cfg.walls.slip})")
-    if any(scene.periodic):
-        physics.append(f"periodic axes {[a for a, p in enumerate(scene.periodic) if p]}")
-    if solver.has_diffusion:
+    if any(resolved.periodic):
+        physics.append(f"periodic axes {[a for a, p in enumerate(resolved.periodic) if p]}")
+    if resolved.has("density_diffusion"):
         physics.append(f"delta-SPH {cfg.density_diffusion.type} (delta = {cfg.density_diffusion.delta:g})")
     lines.append("physics: " + (", ".join(physics) if physics else "none beyond pressure"))
-    lines.append(viscosity_line(cfg, solver.effective))
+    lines.append(viscosity_line(cfg, resolved.effective))
     clock = solver.clock()
     lines.append(f"time step {clock.dt:.4g} s (limited by {clock.dt_limit}); about "
                  f"{math.ceil(cfg.time.end / clock.dt)} steps to t = {cfg.time.end:g} s")
@@ -255,9 +255,9 @@ class Run:
                    "steps": clock.steps, "t_end": clock.t, "wall_s": wall,
                    "particle_steps_per_s": len(self.scene.pos) * steps / max(wall, 1e-9),
                    "frames": self.frame_count, "status": {"done": "ok"}.get(status, status)}
-        if solver.effective is not None:
-            metrics.update(nu=solver.effective.nu, mu=solver.effective.mu, lambda_=solver.effective.lam,
-                           kappa=solver.effective.kappa, Re=reynolds(cfg, solver.effective))
+        eff = solver.physics.effective
+        if eff is not None:
+            metrics.update(nu=eff.nu, mu=eff.mu, lambda_=eff.lam, kappa=eff.kappa, Re=reynolds(cfg, eff))
         metrics.update(self.monitor.finish())
         for probe in self.probes:
             metrics.update(probe.finish())

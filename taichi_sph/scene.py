@@ -17,21 +17,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .config import CaseConfig, ConfigError
-from .kernels import Q_MAX
 from .particles import FLUID, WALL
+from .resolved import Solid, lattice_axes, resolve
 
 # memory a particle takes, per dimension in f32 (Taichi fields and the numpy scene; twice in f64): the slope of peak
 # RSS over a_over_dx = 50, 200, 400 of the 2-D dam break is 243 bytes a particle
 BYTES_PER_PARTICLE = 125
-
-
-@dataclass
-class Solid:
-    """Wall material: the box [lo, hi], less the box [hollow_lo, hollow_hi] where given (a tank's inside)."""
-    lo: tuple
-    hi: tuple
-    hollow_lo: tuple = None
-    hollow_hi: tuple = None
 
 
 @dataclass
@@ -60,24 +51,7 @@ class Scene:
 
 def lattice(lo, hi, dx: float) -> np.ndarray:
     """Cell-centred lattice points filling the box [lo, hi]."""
-    counts = [max(1, int(round((h - l) / dx))) for l, h in zip(lo, hi)]
-    axes = [l + (np.arange(c) + 0.5) * dx for l, c in zip(lo, counts)]
-    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(lo))
-
-
-def wall_layers(cfg: CaseConfig) -> int:
-    tank = cfg.geometry.tank
-    return tank.layers if tank.layers is not None else int(math.ceil(Q_MAX[cfg.kernel.type] * cfg.h / cfg.dx - 1e-9))
-
-
-def tank_solid(cfg: CaseConfig) -> Solid:
-    tank = cfg.geometry.tank
-    pad = wall_layers(cfg) * cfg.dx
-    lo = np.asarray(tank.lo) - pad
-    hi = np.asarray(tank.hi) + pad
-    if tank.open_top:
-        hi[1] = tank.hi[1]
-    return Solid(tuple(lo), tuple(hi), tuple(tank.lo), tuple(tank.hi))
+    return np.stack(np.meshgrid(*lattice_axes(lo, hi, dx), indexing="ij"), axis=-1).reshape(-1, len(lo))
 
 
 def tank_walls(cfg: CaseConfig, solid: Solid) -> np.ndarray:
@@ -117,7 +91,7 @@ def estimate_count(cfg: CaseConfig) -> int:
     count = sum(points(block.lo, block.hi) for block in cfg.geometry.fluid)
     count += sum(points(block.lo, block.hi) for block in cfg.geometry.walls)
     if cfg.geometry.tank is not None:
-        solid = tank_solid(cfg)
+        solid = resolve(cfg).solids[0]
         count += points(solid.lo, solid.hi) - points(solid.hollow_lo, solid.hollow_hi)
     return count
 
@@ -153,17 +127,16 @@ def build(cfg: CaseConfig) -> Scene:
     blocks = [fluid_points(b, dx) for b in cfg.geometry.fluid]
     fluid = np.concatenate(blocks)
     tops = np.concatenate([surface(b, p) for p, b in zip(blocks, cfg.geometry.fluid)])
-    solids = [tank_solid(cfg)] if cfg.geometry.tank is not None else []
-    walls = [tank_walls(cfg, solids[0])] if solids else []
+    physics = resolve(cfg)
+    walls = [tank_walls(cfg, physics.solids[0])] if cfg.geometry.tank is not None else []
     wall_vel = [np.zeros_like(walls[0])] if walls else []
     for block in cfg.geometry.walls:
-        solids.append(Solid(tuple(block.lo), tuple(block.hi)))
         pts = lattice(block.lo, block.hi, dx)
         walls.append(pts)
         wall_vel.append(np.tile(np.asarray(block.velocity or [0.0] * n, float), (len(pts), 1)))
     walls = np.concatenate(walls) if walls else np.zeros((0, n))
     wall_vel = np.concatenate(wall_vel) if wall_vel else np.zeros((0, n))
-    lo, hi, periodic = _domain(cfg, np.concatenate([fluid, walls]))
+    lo, hi, periodic = np.asarray(physics.lo), np.asarray(physics.hi), physics.periodic
 
     p, vel = _initial(cfg, fluid, tops, lo, hi)
     rho_f = rho0 + (p - cfg.fluid.p_b) / cfg.fluid.c0**2
@@ -172,21 +145,7 @@ def build(cfg: CaseConfig) -> Scene:
     vel = np.concatenate([vel, wall_vel])
     kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.int8)
     return Scene(pos=pos, vel=vel, rho=rho, mass=rho * dx**n, kind=kind, lo=lo, hi=hi, periodic=periodic,
-                 solids=solids)
-
-
-def _domain(cfg: CaseConfig, pts: np.ndarray):
-    n = cfg.dim
-    periodic = tuple(cfg.domain.periodic or [False] * n)
-    if cfg.domain.lo is not None:
-        return np.asarray(cfg.domain.lo, float), np.asarray(cfg.domain.hi, float), periodic
-    support = Q_MAX[cfg.kernel.type] * cfg.h
-    lo = pts.min(axis=0) - support
-    hi = pts.max(axis=0) + support
-    tank = cfg.geometry.tank
-    if tank is not None and tank.open_top:  # room above an open tank for splashes
-        hi[1] += tank.hi[1] - tank.lo[1]
-    return lo, hi, periodic
+                 solids=list(physics.solids))
 
 
 def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):

@@ -43,7 +43,7 @@ from .neighbors import SKIN, CellGrid
 from .particles import FLUID, Particles
 from .scene import build
 from .shifting import Shifting
-from .viscosity import effective as effective_viscosity
+from .resolved import resolve
 from .viscosity import terms as viscous_terms
 from .running import Running
 from .saved import SavedState
@@ -81,8 +81,10 @@ class Solver:
         dtype = ti.f64 if cfg.precision == "f64" else ti.f32
         self.dim, self.h, self.c0, self.dx = cfg.dim, cfg.h, cfg.fluid.c0, cfg.dx
         tc = cfg.time
-        self.cfl, self.viscous_factor, self.force_factor = tc.cfl, tc.viscous_factor, tc.force_factor
-        self.has_fixed_dt = tc.dt is not None
+        self.cfl, self.force_factor = tc.cfl, tc.force_factor
+        self.physics = physics = resolve(cfg)  # the features compiled in, the effective viscosity, the dt limits
+        self.has_fixed_dt = physics.has("fixed_dt")
+        self.viscous_dt = physics.viscous_dt or 0.0  # 0: no viscous limit
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
@@ -90,26 +92,24 @@ class Solver:
                              SKIN * cfg.h)
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
-        g = cfg.gravity
-        self.gravity = BodyForce(g) if g is not None and any(g) else None
+        self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None
         self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
-                                cfg.walls.slip == "no_slip") if scene.n_wall else None
+                                physics.has("wall_friction")) if physics.has("walls") else None
         self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx,
                                        ti.f64 if backend.has_f64() else ti.f32) \
-            if self.walls is not None and cfg.walls.repulsion > 0 else None
-        self.crossing = WallCrossing(self.p, scene.solids, scene.periodic, cfg.stop_if.wall_penetration * cfg.dx) \
-            if scene.solids else None
+            if physics.has("wall_repulsion") else None
+        self.crossing = WallCrossing(self.p, physics.solids, physics.periodic,
+                                     cfg.stop_if.wall_penetration * cfg.dx) if physics.has("walls") else None
         dd = cfg.density_diffusion
         self.diffusion = DensityDiffusion(dd.type, dd.delta, cfg.h, cfg.fluid.c0, self.p, self.grid,
-                                          self.kernel) if dd.type != "none" else None
+                                          self.kernel) if physics.has("density_diffusion") else None
         sh = cfg.shifting
         self.shifting = Shifting(sh.R, sh.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, self.p, self.grid,
-                                 self.kernel) if sh.type != "none" else None
-        self.effective = effective_viscosity(cfg)
+                                 self.kernel) if physics.has("shifting") else None
         self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
         # compile-time switches
         self.has_gravity = self.gravity is not None
-        self.conjugate_pressure = cfg.pressure_gradient == "conjugate"
+        self.conjugate_pressure = physics.has("conjugate_pressure")
         self.has_diffusion = self.diffusion is not None
         self.check_crossing = self.crossing is not None
         self.has_repulsion = self.repulsion is not None
@@ -117,7 +117,6 @@ class Solver:
         self.wall_friction = self.walls is not None and self.walls.no_slip
         self.has_walls = self.walls is not None
         self.has_shifting = self.shifting is not None
-        self.diffusivity = self.effective.diffusivity if self.effective is not None else 0.0
 
         self.extremes = ti.field(dtype, len(EXTREMES))  # over fluid, at the end of the last step
         # sums and clocks: f64 where the backend has it, else f32 (compensated where they run over the whole run)
@@ -419,8 +418,8 @@ class Solver:
         else:
             vmax, amax = self.extremes[ti.static(_X["max_speed"])], self.extremes[ti.static(_X["max_acceleration"])]
             dt = self.cfl * self.h / (self.c0 + vmax)
-            if ti.static(self.diffusivity > 0):
-                viscous = self.viscous_factor * self.h**2 / self.diffusivity
+            if ti.static(self.viscous_dt > 0.0):
+                viscous = self.viscous_dt
                 if viscous < dt:
                     dt, limit = viscous, ti.static(LIMITS.index("viscous"))
             if amax > 0:

@@ -51,7 +51,7 @@ def viscous_acceleration(cfg, pos: np.ndarray, vel: np.ndarray):
     scene = build(cfg)
     scene.pos, scene.vel = pos, vel
     solver = Solver(cfg, scene)
-    return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.effective, float(solver.power[None])
+    return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective, float(solver.power[None])
 
 
 def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb: float = 0.0, seed: int = 1):

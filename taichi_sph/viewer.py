@@ -63,7 +63,8 @@ class Viewer:
         elif key == "m":
             models = tuple(REGISTRY)
             model = models[(models.index(self.cfg.viscosity.model) + 1) % len(models)]
-            nu = self.solver.effective.nu if self.solver.effective is not None else 1e-6
+            eff = self.solver.physics.effective
+            nu = eff.nu if eff is not None else 1e-6
             self._start(replace(self.cfg, viscosity=viscosity_at(self.cfg, model, nu)))
             self.echo(f"viscous model {model} (nu = {nu:.3g} m^2/s), restarted")
         elif key == "s":

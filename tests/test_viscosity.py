@@ -94,8 +94,8 @@ def test_stated_viscosities():
 
 
 def effective_of(cfg):
-    from taichi_sph.viscosity import effective
-    return effective(cfg)  # what the solver, the probes and the metrics use
+    from taichi_sph.resolved import resolve
+    return resolve(cfg).effective  # what the solver, the probes and the metrics read
 
 
 @pytest.mark.parametrize("viscosity, message", [
