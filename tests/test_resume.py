@@ -97,3 +97,15 @@ def test_a_killed_run_resumes_from_its_newest_readable_snapshot(tmp_path):
     for name in ("pos", "vel", "rho", "t", "steps"):
         assert np.array_equal(a[name], b[name]), name
     assert np.array_equal(read_csv(whole.folder / "diagnostics.csv")["step"], read_csv(out / "diagnostics.csv")["step"])
+
+
+def test_a_write_that_fails_midway_leaves_the_old_file(tmp_path):
+    from taichi_sph import output
+    path = tmp_path / "snapshots" / "snap_00000.npz"
+    output.write_snapshot(path, {"t": np.float64(0.5)})
+    with pytest.raises(RuntimeError):
+        with output.replacing(path) as partial:
+            partial.write_bytes(b"half a snapsh")
+            raise RuntimeError("the machine died here")
+    assert float(output.read_snapshot(path)["t"]) == 0.5  # the old snapshot, whole
+    assert [p.name for p in path.parent.iterdir()] == [path.name]  # and no partial file left behind
