@@ -248,8 +248,9 @@ class EllipticalDropProbe:
 
 class StandingWaveProbe:
     """Standing gravity wave: the kinetic-energy maxima (twice a period) decay like the mechanical energy,
-    exp(-4 nu k^2 t) (Lighthill 1978; Colagrossi et al. 2013), k = 2 pi / wavelength. Fits the decay rate of the
-    maxima after the first period against 4 nu k^2 (nu: the model's shear viscosity)."""
+    exp(-4 nu k^2 t) for a Newtonian fluid (Lighthill 1978; Colagrossi et al. 2013), k = 2 pi / wavelength: the
+    irrotational wave dissipates 2 mu int |grad v|^2. Fits the decay rate of the maxima after the first period
+    against 4 nu k^2 times the term's share of that dissipation (Effective.irrotational_share: Morris 1/2)."""
 
     @staticmethod
     def requires(cfg):
@@ -261,7 +262,8 @@ class StandingWaveProbe:
         block = cfg.geometry.fluid[0]
         k = 2.0 * math.pi / block.wave[1]
         g = abs(cfg.gravity[1]) if cfg.gravity else 0.0
-        self.expected = 4.0 * solver.physics.effective.nu * k**2
+        eff = solver.physics.effective
+        self.expected = 4.0 * eff.nu * k**2 * eff.irrotational_share
         self.period = 2.0 * math.pi / math.sqrt(g * k * math.tanh(k * (block.hi[1] - block.lo[1])))
         self.t, self.E = [], []
         if resume:

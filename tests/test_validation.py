@@ -32,14 +32,17 @@ def test_taylor_green_with_and_without_shifting(tmp_path):
     assert plain["l1_velocity_error"] > 3 * shifted["l1_velocity_error"], plain
 
 
-def test_standing_wave_mg_decays_at_the_lighthill_rate_and_morris_does_not(tmp_path):
-    # MG's energy decay against 4 nu k^2: 23 % off at H/dx = 20, 6.7 % at 30, 2.1 % at 60 (tools/validate.py --full);
-    # Morris misses the free-surface dissipation and decays at well under the exact rate
+def test_standing_wave_mg_decays_at_the_lighthill_rate_and_morris_at_half_of_it(tmp_path):
+    # MG's energy decay against 4 nu k^2: 23 % off at H/dx = 20, 6.7 % at 30, 2.1 % at 60 (tools/validate.py --full)
     mg = run_case("standing_wave", tmp_path / "mg", "params.H_over_dx=30", "time.end=4.0", QUIET).metrics
     assert mg["energy_decay_relative_error"] < 0.10, mg
-    morris = run_case("standing_wave", tmp_path / "morris", "params.H_over_dx=20", "viscosity.model=morris",
-                      "time.end=4.0", QUIET).metrics
-    assert morris["energy_decay_measured"] < 0.75 * morris["energy_decay_expected"], morris
+    # Morris dissipates mu int |grad v|^2, half of the Newtonian 2 mu int |grad v|^2 of an irrotational wave: its
+    # decay tends to 2 nu k^2 (measured 30 % below at H/dx = 20, 15 % at 30)
+    morris = {r: run_case("standing_wave", tmp_path / f"morris{r}", f"params.H_over_dx={r}", "viscosity.model=morris",
+                          "time.end=4.0", QUIET).metrics for r in (20, 30)}
+    assert morris[30]["energy_decay_expected"] == pytest.approx(0.5 * mg["energy_decay_expected"])
+    errors = [morris[r]["energy_decay_relative_error"] for r in (20, 30)]
+    assert errors[1] < 0.6 * errors[0] and errors[1] < 0.2, morris
 
 
 def test_unstable_time_step_is_stopped_not_reported(tmp_path):

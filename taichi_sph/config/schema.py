@@ -156,7 +156,7 @@ class ProbesConfig:
     channel: A[Optional[ChannelProbe], "profile against the Poiseuille/Couette series (channel.csv)"] = None
     taylor_green: A[bool, "velocity errors and decay rate against the exact vortex (taylor_green.csv)"] = False
     elliptical_drop: A[bool, "semi-axes against the Monaghan 1994 ODE (semi_axes.csv)"] = False
-    standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (geometry.fluid.0.wave)"] = False
+    standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (Morris: 2 nu k^2; geometry.fluid.0.wave)"] = False
 
 
 @dataclass

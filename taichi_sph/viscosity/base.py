@@ -34,12 +34,17 @@ class Effective:
     """Continuum-limit viscosities of a term, ``rho a = mu lap(v) + (mu + lambda) grad(div v)``: shear nu (m^2/s),
     mu = rho0 nu, second viscosity lambda and bulk viscosity kappa = lambda + 2 mu / n (Pa s).
     ``diffusivity`` = max(nu, (lambda + 2 mu) / rho0), the fastest (shear or longitudinal) viscous decay rate per
-    k^2: it sets the viscous time-step limit dt <= C h^2 / diffusivity."""
+    k^2: it sets the viscous time-step limit dt <= C h^2 / diffusivity.
+    ``irrotational_share``: the term's dissipation of an incompressible irrotational flow (a free-surface wave),
+    over the Newtonian 2 mu int D:D = 2 mu int |grad v|^2: 1 for a Newtonian stress; Morris's mu lap(v) dissipates
+    mu int |grad v|^2, half of it (its pair sum is -mu sum V |v_ab|^2 F; the extensional patch measures
+    0.484 -> 1/2), so its waves decay at half the Newtonian rate."""
     nu: float
     mu: float
     lam: float
     kappa: float
     diffusivity: float
+    irrotational_share: float = 1.0
 
     @classmethod
     def from_nu(cls, nu: float, lam_over_mu: float, ctx: Context) -> "Effective":
@@ -52,7 +57,8 @@ class Effective:
                    diffusivity=max(mu, lam + 2.0 * mu) / ctx.rho0)
 
     def with_lambda(self, lam: float, ctx: Context) -> "Effective":
-        return replace(self, **vars(Effective.of(self.mu, lam, ctx)))
+        new = Effective.of(self.mu, lam, ctx)
+        return replace(self, lam=new.lam, kappa=new.kappa, diffusivity=new.diffusivity)
 
 
 @dataclass(frozen=True)

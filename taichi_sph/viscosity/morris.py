@@ -6,6 +6,8 @@
 Continuum limit rho a = mu lap(v): behaves as a second viscosity lambda = -mu. Pair forces along v_ab, not
 r_ab: linear momentum is conserved, angular momentum is not.
 """
+from dataclasses import replace
+
 import taichi as ti
 
 from .base import Row, Term
@@ -18,10 +20,11 @@ ROW = Row("`nu` or `mu`", "Morris et al. 1997: `mu lap(v)`, the incompressible v
           "linear momentum only")
 
 LAMBDA_OVER_MU = -1.0  # the second viscosity its continuum limit implies
+IRROTATIONAL_SHARE = 0.5  # mu int |grad v|^2 over the Newtonian 2 mu int D:D (base.Effective)
 
 
 def effective(params: Params, ctx):
-    return shear_effective(params, ctx, LAMBDA_OVER_MU)
+    return replace(shear_effective(params, ctx, LAMBDA_OVER_MU), irrotational_share=IRROTATIONAL_SHARE)
 
 
 @ti.data_oriented
