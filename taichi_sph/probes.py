@@ -15,7 +15,9 @@ from .resolved import resolve
 
 
 class FrontProbe:
-    """Dam-break surge front: Z = (x_front - x_back) / a against T = t sqrt(2 |g| / a), written to front.csv."""
+    """Dam-break surge front: Z = (x_front - x_back) / a against T = n t sqrt(|g| / a) (Martin & Moyce 1952), with
+    n^2 = column height / a from the geometry, written to front.csv. The experiments shipped are for n^2 = 2 (a
+    column twice as high as wide); for another n the errors against them are null."""
 
     @staticmethod
     def requires(cfg):
@@ -25,7 +27,9 @@ class FrontProbe:
         self.a, self.half_dx = cfg.probes.front.a, 0.5 * cfg.dx  # the surface lies dx/2 beyond the last centre
         self.x0 = min(b.lo[0] for b in cfg.geometry.fluid)
         g = np.linalg.norm(cfg.gravity)
-        self.scale = math.sqrt(2.0 * g / self.a)
+        column = cfg.geometry.fluid[0]
+        self.n2 = (column.hi[1] - column.lo[1]) / self.a
+        self.scale = math.sqrt(self.n2 * g / self.a)
         self.log = output.CsvLog(folder / "front.csv", append=resume)
         self.T, self.Z = [], []
         if resume and (folder / "front.csv").is_file():
@@ -42,9 +46,13 @@ class FrontProbe:
     def finish(self):
         self.log.close()
         T, Z = np.array(self.T), np.array(self.Z)
+        if abs(self.n2 - references.FRONT_N2) > 1e-6:  # no experiment for this column
+            return {"front_error_mean": None, "front_error_max": None, "front_points_compared": 0,
+                    "front_error_mean_koshizuka_oka": None, "front_error_max_koshizuka_oka": None,
+                    "front_n2": self.n2}
         ko = references.front_errors(T, Z, path=references.KOSHIZUKA_OKA_FRONT)
         return {**references.front_errors(T, Z), "front_error_mean_koshizuka_oka": ko["front_error_mean"],
-                "front_error_max_koshizuka_oka": ko["front_error_max"]}
+                "front_error_max_koshizuka_oka": ko["front_error_max"], "front_n2": self.n2}
 
 
 class ExtensionalProbe:

@@ -8,6 +8,7 @@ from .output import read_csv
 DATA = Path(__file__).parent / "data"
 MARTIN_MOYCE_FRONT = DATA / "martin_moyce_1952_n2eq2_a2.25in_front_table2.csv"
 KOSHIZUKA_OKA_FRONT = DATA / "koshizuka_oka_1996_front_experiment.csv"
+FRONT_N2 = 2.0  # both front experiments: a column of height n^2 a = 2 a
 
 
 def front_reference(path: Path = MARTIN_MOYCE_FRONT):

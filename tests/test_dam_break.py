@@ -61,3 +61,13 @@ def test_every_viscous_model_runs_the_dam_break_to_the_end(tmp_path, viscosity):
     # weakly compressible: impacts and lone splash droplets spike single particles (up to 0.15 with Morris,
     # within the case's stop band of 0.3), but in 90 % of the rows every particle is within 5 % of rho0
     assert np.percentile(diag["max_density_deviation"], 90) < 0.05
+
+
+def test_front_time_scale_takes_n_from_the_column(tmp_path):
+    """T = n t sqrt(g / a), n^2 = height / a: a square column (n = 1) runs on t sqrt(g / a), and has no experiment
+    to be scored against (the shipped ones are for n^2 = 2)."""
+    result = run_case("dam_break", tmp_path, "params.a_over_dx=10", "time.end=0.05", "output.frame_interval=null",
+                      "geometry.fluid.0.hi=[a, a]")
+    front = read_csv(result.folder / "front.csv")
+    np.testing.assert_allclose(front["T"], front["t"] * np.sqrt(9.81 / 0.146), rtol=1e-9)
+    assert result.metrics["front_n2"] == pytest.approx(1.0) and result.metrics["front_error_mean"] is None
