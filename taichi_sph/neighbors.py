@@ -171,7 +171,11 @@ class CellGrid:
         ((2 reach + 1)^(n-1) ranges per particle) except where a periodic x axis wraps. The loops are runtime loops
         (not unrolled): one copy of the pair body per kernel keeps the compile time small.
         """
-        xi = pos[i]
+        self.around(i, pos[i], pos, body, acc)
+
+    @ti.func
+    def around(self, i, xi, pos: ti.template(), body: ti.template(), acc: ti.template()):
+        """``for_each_neighbor`` of the point xi (particle i, or i = -1 for a point that is no particle)."""
         ci = self.cell_coord(xi)
         for row in ti.grouped(ti.ndrange(*([(-self.reach, self.reach + 1)] * (self.dim - 1)))):
             c = ci

@@ -10,6 +10,7 @@ import numpy as np
 
 from . import output, references
 from .config import ConfigError
+from .gauges import Gauges, SurfaceLines
 from .particles import FLUID
 from .resolved import resolve
 
@@ -293,9 +294,99 @@ class StandingWaveProbe:
         return out
 
 
+class _GaugeProbe:
+    """Gauges write a row at every diagnostics row, or every ``probes.pressure_interval`` of simulated time (the run
+    lands on those times and calls ``sample``)."""
+
+    def __init__(self, cfg, folder, resume, file: str):
+        self.interval = cfg.probes.pressure_interval
+        self.log = output.CsvLog(folder / file, append=resume)
+
+    @staticmethod
+    def _names(gauges):
+        names = [g.name for g in gauges]
+        if len(set(names)) != len(names) or "t" in names:
+            return f"gauge names must be distinct and not 't' (got {names})"
+        return None
+
+    def record(self, t, row, state):
+        if self.interval is None:
+            self.sample(t)
+
+    def finish(self):
+        self.log.close()
+        return {}
+
+
+class PressureProbe(_GaugeProbe):
+    """Point pressure gauges (gauges.py): t and one column per gauge in pressure.csv, NaN where the point is dry."""
+
+    @staticmethod
+    def requires(cfg):
+        for k, gauge in enumerate(cfg.probes.pressure):
+            if len(gauge.position) != cfg.dim:
+                return f"{k}.position: expected {cfg.dim} coordinates (dim = {cfg.dim}), got {len(gauge.position)}"
+        return _GaugeProbe._names(cfg.probes.pressure)
+
+    def __init__(self, cfg, solver, folder, resume):
+        super().__init__(cfg, folder, resume, "pressure.csv")
+        self.names = [g.name for g in cfg.probes.pressure]
+        self.gauges = Gauges(solver, np.array([g.position for g in cfg.probes.pressure], float))
+
+    def sample(self, t):
+        pressure, _ = self.gauges.measure()
+        self.log.write({"t": t, **{name: float(p) for name, p in zip(self.names, pressure)}})
+
+
+class HeightProbe(_GaugeProbe):
+    """Free-surface elevation gauges (gauges.py): t and one column per gauge in height.csv. A gauge with
+    ``reference: martin_moyce`` (at the back wall of a dam break) is scored against Martin & Moyce's residual column
+    height, H / (n^2 a) against tau = t sqrt(g / a): ``<name>_height_error_mean`` (mean relative error over the table's
+    times the run reached)."""
+
+    @staticmethod
+    def requires(cfg):
+        for k, gauge in enumerate(cfg.probes.height):
+            if (gauge.z is None) != (cfg.dim == 2):
+                return f"{k}: a 2-D gauge has x only, a 3-D one x and z"
+            if gauge.reference is not None and cfg.probes.front is None:
+                return f"{k}.reference: Martin & Moyce's column height needs probes.front (the column width a)"
+        return _GaugeProbe._names(cfg.probes.height)
+
+    def __init__(self, cfg, solver, folder, resume):
+        super().__init__(cfg, folder, resume, "height.csv")
+        self.gauges = cfg.probes.height
+        feet = [[g.x] if g.z is None else [g.x, g.z] for g in self.gauges]
+        self.lines = SurfaceLines(solver, feet, cfg.dx)
+        self.bottom = min(b.lo[1] for b in cfg.geometry.fluid)
+        if cfg.probes.front is not None:
+            self.a, self.g = cfg.probes.front.a, float(np.linalg.norm(cfg.gravity))
+            self.column = max(b.hi[1] for b in cfg.geometry.fluid) - self.bottom  # n^2 a
+        old = output.read_csv(folder / "height.csv") if resume and (folder / "height.csv").is_file() else None
+        self.times = list(old["t"]) if old else []
+        self.history = {g.name: list(old[g.name]) if old else [] for g in self.gauges}
+
+    def sample(self, t):
+        heights = self.lines.elevations()
+        self.times.append(t)
+        for gauge, y in zip(self.gauges, heights):
+            self.history[gauge.name].append(float(y))
+        self.log.write({"t": t, **{g.name: float(y) for g, y in zip(self.gauges, heights)}})
+
+    def finish(self):
+        super().finish()
+        out = {}
+        for gauge in self.gauges:
+            if gauge.reference == "martin_moyce":
+                tau = np.asarray(self.times) * math.sqrt(self.g / self.a)
+                H = (np.asarray(self.history[gauge.name]) - self.bottom) / self.column
+                out[f"{gauge.name}_height_error_mean"] = references.height_error(tau, H)
+        return out
+
+
 PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay": AcousticDecayProbe,
           "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe,
-          "standing_wave": StandingWaveProbe}
+          "standing_wave": StandingWaveProbe, "pressure": PressureProbe, "height": HeightProbe}
 
 
 def check(cfg) -> None:

@@ -8,6 +8,7 @@ from .output import read_csv
 DATA = Path(__file__).parent / "data"
 MARTIN_MOYCE_FRONT = DATA / "martin_moyce_1952_n2eq2_a2.25in_front_table2.csv"
 KOSHIZUKA_OKA_FRONT = DATA / "koshizuka_oka_1996_front_experiment.csv"
+MARTIN_MOYCE_HEIGHT = DATA / "martin_moyce_1952_n2eq2_a2.25in_height_table6.csv"
 FRONT_N2 = 2.0  # both front experiments: a column of height n^2 a = 2 a
 
 
@@ -24,6 +25,17 @@ def front_errors(T_sim, Z_sim, T_max: float = 2.5, path: Path = MARTIN_MOYCE_FRO
     return {"front_error_mean": float(err.mean()) if err.size else None,
             "front_error_max": float(err.max()) if err.size else None,
             "front_points_compared": int(err.size)}
+
+
+def height_error(tau_sim, H_sim, path: Path = MARTIN_MOYCE_HEIGHT):
+    """Mean |H_sim - H_ref| / H_ref at the reference times 0 < tau that the run reached (simulation interpolated),
+    or None when it reached none."""
+    d = read_csv(path)
+    keep = (d["tau"] > 0) & (d["tau"] <= np.max(tau_sim))
+    if not keep.any():
+        return None
+    H_ref = d["H"][keep]
+    return float(np.mean(np.abs(np.interp(d["tau"][keep], tau_sim, H_sim) - H_ref) / H_ref))
 
 
 def poiseuille(y, t: float, F: float, nu: float, L: float, terms: int = 200):

@@ -117,6 +117,8 @@ class Run:
         self.solver = Solver(cfg, self.scene)
         self.resumed = resume_from is not None
         self.frames, self.snaps = _Schedule(cfg.output.frame_interval), _Schedule(cfg.output.snapshot_interval)
+        gauges = cfg.probes.pressure or cfg.probes.height
+        self.gauge_rows = _Schedule(cfg.probes.pressure_interval if gauges else None)
         self.frame_count = self.snap_count = 0
         if resume_from is not None:
             self._restore(resume_from)
@@ -140,7 +142,8 @@ class Run:
         state = self.solver.checkpoint()
         state["p"] = self.solver.pressure(state["rho"])
         output.write_snapshot(path, {**state, "frame_count": self.frame_count, "snap_count": self.snap_count,
-                                     "next_frame": self.frames.next, "next_snapshot": self.snaps.next})
+                                     "next_frame": self.frames.next, "next_snapshot": self.snaps.next,
+                                     "next_gauge_row": self.gauge_rows.next})
         if self.cfg.output.vtk:
             output.write_vtu(path.with_suffix(".vtu"), state)
         return path
@@ -152,6 +155,7 @@ class Run:
         self.solver.restore(data)
         self.frame_count, self.snap_count = int(data["frame_count"]), int(data["snap_count"])
         self.frames.next, self.snaps.next = float(data["next_frame"]), float(data["next_snapshot"])
+        self.gauge_rows.next = float(data.get("next_gauge_row", 0.0))
 
     # ------------------------------------------------------------ loop
     def _on_signal(self, signum, frame):
@@ -188,7 +192,7 @@ class Run:
                 taken = clock.steps - self.steps0
                 if self.signal is not None or (max_steps is not None and taken >= max_steps):
                     return "interrupted"
-                stop = min(self.frames.upcoming(), self.snaps.upcoming(), cfg.time.end)
+                stop = min(self.frames.upcoming(), self.snaps.upcoming(), self.gauge_rows.upcoming(), cfg.time.end)
                 if stop != t_stop:
                     solver.stop_at(stop)
                     t_stop = stop
@@ -233,6 +237,10 @@ class Run:
                                  self.folder / "frames" / f"frame_{self.frame_count:05d}.png", cfg.output.color_by,
                                  unit, t)
             self.frame_count += 1
+        if self.gauge_rows.due(t):  # gauges at a rate of their own (probes.pressure_interval)
+            for probe in self.probes:
+                if getattr(probe, "interval", None) is not None:
+                    probe.sample(t)
         if self.snaps.due(t):
             self.snap_count += 1
             self._checkpoint(f"snap_{self.snap_count - 1:05d}.npz")

@@ -87,6 +87,9 @@ TG = (CASES / "taylor_green.yaml").read_text()
     (set_key(TG, "viscosity", {"model": "none"}), "probes.taylor_green: needs initial.type: taylor_green and a "
                                                   "viscous model"),
     (set_key(TG, "params.nx", 10), "domain.hi: periodic axis 0 is 1 long; the neighbour grid needs at least 1.025"),
+    (set_key(DAM, "probes.pressure", [{"name": "P1", "position": [0.5]}]),
+     "probes.pressure: 0.position: expected 2 coordinates (dim = 2), got 1"),
+    (set_key(DAM, "probes.height", [{"name": "t", "x": 0.1}]), "probes.height: gauge names must be distinct and not 't'"),
 ])
 def test_check_rejects_what_run_would(tmp_path, text, fragment):
     """Preconditions of the probes and of the neighbour grid are checked when the case loads, with the line."""

@@ -139,13 +139,28 @@ class ReferenceConfig:
 
 @dataclass
 class FrontProbe:
-    a: A[float, "column width (m): Z = x_front / a, T = t sqrt(2 g / a)"]
+    a: A[float, "column width (m): Z = x_front / a, T = n t sqrt(g / a), n^2 = column height / a"]
 
 
 @dataclass
 class ChannelProbe:
     flow: A[Literal["poiseuille", "couette"], "which start-up flow: body force gravity[0], or a moving wall"]
     L: A[float, "plate distance (m): plates at y = 0 and y = L"]
+
+
+@dataclass
+class PressureGauge:
+    name: A[str, "its column in pressure.csv"]
+    position: A[list[float], "the point (m); a wall gauge sits half a dx to one h off the wall surface"]
+
+
+@dataclass
+class HeightGauge:
+    name: A[str, "its column in height.csv"]
+    x: A[float, "the vertical line's x (m)"]
+    z: A[Optional[float], "3-D: its z (m)"] = None
+    reference: A[Optional[Literal["martin_moyce"]], "compare H / (n^2 a) with Martin & Moyce's residual column "
+                 "(a gauge at the back wall of a dam break with probes.front)"] = None
 
 
 @dataclass
@@ -157,6 +172,12 @@ class ProbesConfig:
     taylor_green: A[bool, "velocity errors and decay rate against the exact vortex (taylor_green.csv)"] = False
     elliptical_drop: A[bool, "semi-axes against the Monaghan 1994 ODE (semi_axes.csv)"] = False
     standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (Morris: 2 nu k^2; geometry.fluid.0.wave)"] = False
+    pressure: A[list[PressureGauge], "point pressure gauges: Shepard sums over fluid particles, NaN where dry "
+                "(pressure.csv)"] = field(default_factory=list)
+    height: A[list[HeightGauge], "free-surface elevation gauges: the highest point of the line where the fluid "
+              "kernel sum is 1/2 (height.csv)"] = field(default_factory=list)
+    pressure_interval: A[Optional[float], "simulated seconds between rows of pressure.csv and height.csv "
+                         "(default: every diagnostics row)"] = None
 
 
 @dataclass

@@ -1,0 +1,51 @@
+"""Pressure and height gauges: Shepard pressure at points (NaN where dry), the free surface above vertical lines,
+at the diagnostics rows or at a rate of their own, and the residual dam-break column against Martin & Moyce."""
+import numpy as np
+import pytest
+
+from taichi_sph.output import read_csv
+
+from helpers import run_case
+
+QUIET = ("output.frame_interval=null", "output.snapshot_interval=null")
+H, G, RHO = 0.2, 9.81, 1000.0  # hydrostatic_tank.yaml
+
+
+def test_gauges_in_a_tank_at_rest_read_hydrostatics(tmp_path):
+    # points in the fluid, half a dx off the side wall, on the floor's surface, and in air
+    gauges = ("probes.pressure=[{name: mid, position: [H, 0.5 * H]}, {name: deep, position: [H, 0.25 * H]}, "
+              "{name: wall, position: [0.5 * H / H_over_dx, 0.25 * H]}, {name: floor, position: [0.5 * H, 0.0]}, "
+              "{name: air, position: [H, 1.5 * H]}]")
+    lines = "probes.height=[{name: centre, x: H}, {name: side, x: 0.5 * H / H_over_dx}]"
+    result = run_case("hydrostatic_tank", tmp_path, "time.end=0.2", gauges, lines, "probes.pressure_interval=0.05",
+                      *QUIET)
+    p, h = read_csv(result.folder / "pressure.csv"), read_csv(result.folder / "height.csv")
+    np.testing.assert_allclose(p["t"], [0.0, 0.05, 0.1, 0.15, 0.2], atol=1e-7)  # the run lands on the gauge times
+    scale = RHO * G * H
+    for name, y in (("mid", 0.5 * H), ("deep", 0.25 * H)):
+        # the tank rings acoustically after the start from the hydrostatic state: up to 2.7 % of rho g H measured
+        np.testing.assert_allclose(p[name], RHO * G * (H - y), atol=0.03 * scale, err_msg=name)
+    # next to the side wall the Shepard sum sees half a support of fluid and reads the interior at that depth (0.7 %
+    # of rho g H apart at most, measured: the ringing varies across the tank too)
+    np.testing.assert_allclose(p["wall"], p["deep"], atol=0.01 * scale)
+    # on the floor it reads the pressure at the centroid of the fluid in its support, ~0.4 h above the floor
+    h_sml = 2.0 * H / 20
+    assert np.all((p["floor"] < RHO * G * H + 0.03 * scale) & (p["floor"] > RHO * G * (H - h_sml) - 0.03 * scale))
+    assert np.all(np.isnan(p["air"]))
+    np.testing.assert_allclose(h["centre"], H, atol=0.25 * H / 20)  # within a quarter dx of the surface
+    np.testing.assert_allclose(h["side"], H, atol=0.25 * H / 20)  # also beside the wall
+
+
+def test_gauges_write_at_every_diagnostics_row_by_default(tmp_path):
+    result = run_case("hydrostatic_tank", tmp_path, "time.end=0.05", "probes.pressure=[{name: P, position: [H, 0.1]}]",
+                      *QUIET)
+    assert np.array_equal(read_csv(result.folder / "pressure.csv")["t"], read_csv(result.folder / "diagnostics.csv")["t"])
+
+
+def test_residual_column_at_the_back_wall_follows_martin_moyce_with_free_slip_walls(tmp_path):
+    # a/dx = 25 to tau = t sqrt(g/a) = 1.8: 1.0 % mean error with free-slip walls; with the default no-slip walls
+    # the artificial viscosity's boundary layer (nu = alpha h c0 / 8, ~700 x water) holds the water at the wall up:
+    # 14 % at a/dx = 25, 21 % at 50
+    result = run_case("dam_break", tmp_path, "params.a_over_dx=25", "time.end=0.22", "walls.slip=free_slip",
+                      "probes.height=[{name: H0, x: 0.5 * a / a_over_dx, reference: martin_moyce}]", *QUIET)
+    assert result.metrics["H0_height_error_mean"] < 0.03, result.metrics
