@@ -49,3 +49,22 @@ def test_residual_column_at_the_back_wall_follows_martin_moyce_with_free_slip_wa
     result = run_case("dam_break", tmp_path, "params.a_over_dx=25", "time.end=0.22", "walls.slip=free_slip",
                       "probes.height=[{name: H0, x: 0.5 * a / a_over_dx, reference: martin_moyce}]", *QUIET)
     assert result.metrics["H0_height_error_mean"] < 0.03, result.metrics
+
+
+def test_gauges_resume_where_they_stopped(tmp_path):
+    from taichi_sph import config
+    from taichi_sph.runner import resume, run
+    from conftest import CASES
+    cfg = config.load(CASES / "hydrostatic_tank.yaml", ["time.end=0.1", "probes.pressure_interval=0.02",
+                                                        "probes.pressure=[{name: P, position: [H, 0.1]}]",
+                                                        "probes.height=[{name: S, x: H}]", *QUIET])
+    quiet = dict(echo=lambda *a: None)
+    whole = run(cfg, tmp_path / "whole", **quiet)
+    part = run(cfg, tmp_path / "part", max_steps=whole.metrics["steps"] // 2, **quiet)
+    assert part.metrics["status"] == "interrupted"
+    resume(tmp_path / "part", **quiet)
+    for name in ("pressure.csv", "height.csv"):
+        a, b = read_csv(tmp_path / "whole" / name), read_csv(tmp_path / "part" / name)
+        assert np.array_equal(a["t"], b["t"]) and len(a["t"]) == 6, name  # every gauge row once, on time
+        column = "P" if name == "pressure.csv" else "S"
+        np.testing.assert_allclose(a[column], b[column], rtol=1e-6)
