@@ -326,16 +326,39 @@ class PressureProbe(_GaugeProbe):
         for k, gauge in enumerate(cfg.probes.pressure):
             if len(gauge.position) != cfg.dim:
                 return f"{k}.position: expected {cfg.dim} coordinates (dim = {cfg.dim}), got {len(gauge.position)}"
+            if gauge.reference is not None and not (cfg.gravity and any(cfg.gravity)):
+                return f"{k}.reference: the impact's scale rho0 g H needs gravity"
         return _GaugeProbe._names(cfg.probes.pressure)
 
     def __init__(self, cfg, solver, folder, resume):
         super().__init__(cfg, folder, resume, "pressure.csv")
-        self.names = [g.name for g in cfg.probes.pressure]
-        self.gauges = Gauges(solver, np.array([g.position for g in cfg.probes.pressure], float))
+        self.spec = cfg.probes.pressure
+        self.names = [g.name for g in self.spec]
+        self.gauges = Gauges(solver, np.array([g.position for g in self.spec], float))
+        column = cfg.geometry.fluid[0]
+        g = float(np.linalg.norm(cfg.gravity)) if cfg.gravity else 0.0
+        self.H = column.hi[1] - column.lo[1]  # the impact's scales: rho0 g H and sqrt(H / g)
+        self.p_scale, self.t_scale = cfg.fluid.rho0 * g * self.H, math.sqrt(g / self.H) if g else 0.0
+        old = output.read_csv(folder / "pressure.csv") if resume and (folder / "pressure.csv").is_file() else None
+        self.times = list(old["t"]) if old else []
+        self.history = {name: list(old[name]) if old else [] for name in self.names}
 
     def sample(self, t):
         pressure, _ = self.gauges.measure()
+        self.times.append(t)
+        for name, p in zip(self.names, pressure):
+            self.history[name].append(float(p))
         self.log.write({"t": t, **{name: float(p) for name, p in zip(self.names, pressure)}})
+
+    def finish(self):
+        super().finish()
+        out = {}
+        for gauge in self.spec:
+            if gauge.reference is not None:
+                out.update(references.wall_pressure(np.asarray(self.times) * self.t_scale,
+                                                    np.asarray(self.history[gauge.name]) / self.p_scale,
+                                                    gauge.reference, gauge.name))
+        return out
 
 
 class HeightProbe(_GaugeProbe):

@@ -9,6 +9,13 @@ DATA = Path(__file__).parent / "data"
 MARTIN_MOYCE_FRONT = DATA / "martin_moyce_1952_n2eq2_a2.25in_front_table2.csv"
 KOSHIZUKA_OKA_FRONT = DATA / "koshizuka_oka_1996_front_experiment.csv"
 MARTIN_MOYCE_HEIGHT = DATA / "martin_moyce_1952_n2eq2_a2.25in_height_table6.csv"
+BUCHNER = {  # sensor -> digitization -> file (three independent digitizations of P1, one of P2)
+    "buchner_2002_P1": {source: DATA / f"buchner_2002_P1_{source}_digitized.csv" for source in ("pysph", "trixi",
+                                                                                               "jaxsph")},
+    "buchner_2002_P2": {"trixi": DATA / "buchner_2002_P2_trixi_digitized.csv"},
+}
+IMPACT_RISE = 0.1  # p / (rho g H) that counts as the first rise
+IMPACT_WINDOW = (2.5, 6.0)  # t sqrt(g/H) over which the mean deviation is taken
 FRONT_N2 = 2.0  # both front experiments: a column of height n^2 a = 2 a
 
 
@@ -36,6 +43,38 @@ def height_error(tau_sim, H_sim, path: Path = MARTIN_MOYCE_HEIGHT):
         return None
     H_ref = d["H"][keep]
     return float(np.mean(np.abs(np.interp(d["tau"][keep], tau_sim, H_sim) - H_ref) / H_ref))
+
+
+def buchner(sensor: str, source: str):
+    """(t sqrt(g/H), p / (rho g H)) of one digitization, sorted by time."""
+    d = read_csv(BUCHNER[sensor][source])
+    order = np.argsort(d["t_sqrt_g_over_H"], kind="stable")
+    return d["t_sqrt_g_over_H"][order], d["p_over_rho_g_H"][order]
+
+
+def rise_time(tau, p, after: float = 0.0):
+    """The first tau >= after with p above IMPACT_RISE (None if never)."""
+    tau, p = np.asarray(tau), np.asarray(p)
+    above = np.nonzero((tau >= after) & (p > IMPACT_RISE))[0]
+    return float(tau[above[0]]) if above.size else None
+
+
+def wall_pressure(tau, p, sensor: str, name: str) -> dict:
+    """A gauge's impact against Buchner 2002: its first rise and peak, the experiment's rise (from each
+    digitization's points after tau = 2: the ones before are digitization noise, the water reaches the wall at
+    ~2.5), and the mean |p - p_exp| over IMPACT_WINDOW against each digitization (the gauge interpolated at the
+    digitization's times; NaN, dry, counts as 0)."""
+    tau, p = np.asarray(tau, float), np.nan_to_num(np.asarray(p, float), nan=0.0)
+    out = {f"{name}_rise_time": rise_time(tau, p), f"{name}_peak": float(p.max()) if p.size else None}
+    rises = []
+    for source in BUCHNER[sensor]:
+        t_exp, p_exp = buchner(sensor, source)
+        rises.append(rise_time(t_exp, p_exp, after=2.0))
+        keep = (t_exp >= IMPACT_WINDOW[0]) & (t_exp <= min(IMPACT_WINDOW[1], tau.max() if tau.size else 0.0))
+        out[f"{name}_mean_deviation_{source}"] = \
+            float(np.mean(np.abs(np.interp(t_exp[keep], tau, p) - p_exp[keep]))) if keep.any() else None
+    out[f"{name}_rise_time_experiment"] = float(np.median(rises))
+    return out
 
 
 def poiseuille(y, t: float, F: float, nu: float, L: float, terms: int = 200):

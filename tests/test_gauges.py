@@ -68,3 +68,22 @@ def test_gauges_resume_where_they_stopped(tmp_path):
         assert np.array_equal(a["t"], b["t"]) and len(a["t"]) == 6, name  # every gauge row once, on time
         column = "P" if name == "pressure.csv" else "S"
         np.testing.assert_allclose(a[column], b[column], rtol=1e-6)
+
+
+def test_wall_impact_reaches_the_wall_with_the_experiment(tmp_path):
+    """Buchner 2002 at H/dx = 25: the surge reaches the downstream wall when the experiment's does (P1's first rise
+    at t sqrt(g/H) = 2.69 against 2.49; 2.52 at H/dx = 50), and then the wall carries the run-up's weight (P1's mean
+    over 3 <= t sqrt(g/H) <= 5 is 0.50 rho g H, the experiment's 0.55)."""
+    from taichi_sph.references import buchner
+    result = run_case("dam_break_wall_impact", tmp_path, "params.H_over_dx=25", *QUIET)
+    m = result.metrics
+    for key in ("P1_peak", "P1_mean_deviation_pysph", "P1_mean_deviation_trixi", "P1_mean_deviation_jaxsph",
+                "P2_rise_time", "P2_mean_deviation_trixi"):
+        assert m[key] is not None, key
+    assert abs(m["P1_rise_time"] - m["P1_rise_time_experiment"]) < 0.25, m
+    d = read_csv(result.folder / "pressure.csv")
+    tau, p = d["t"] * np.sqrt(G / 0.6), d["P1"] / (RHO * G * 0.6)
+    window = (tau >= 3.0) & (tau <= 5.0)
+    t_exp, p_exp = buchner("buchner_2002_P1", "trixi")
+    expected = np.mean(p_exp[(t_exp >= 3.0) & (t_exp <= 5.0)])
+    assert abs(np.nanmean(p[window]) - expected) < 0.2 * expected

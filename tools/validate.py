@@ -23,8 +23,10 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
 
 from plot_front import plot as plot_front  # noqa: E402
+from plot_pressure import plot as plot_pressure  # noqa: E402
 from taichi_sph import config  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
+from taichi_sph.references import BUCHNER, buchner, rise_time  # noqa: E402
 from taichi_sph.runner import run  # noqa: E402
 
 
@@ -66,16 +68,31 @@ CHECKS = [
           ["params.n=80", "time.end=0.001", "viscosity.model=morris"],
           ["params.n=160", "time.end=0.001", "viscosity.model=morris"], target=0.5, resolution="n"),
 ]
+IMPACT = ["output.frame_interval=null", "output.snapshot_interval=null"]
+RISE_EXPERIMENT = float(np.median([rise_time(*buchner("buchner_2002_P1", source), after=2.0)
+                                   for source in BUCHNER["buchner_2002_P1"]]))
+CHECKS += [
+    Check("wall_impact P1 rise", "dam_break_wall_impact", "P1_rise_time", 0.1, IMPACT + ["params.H_over_dx=25"],
+          IMPACT + ["params.H_over_dx=100"], target=RISE_EXPERIMENT, resolution="H_over_dx"),
+] + [Check(f"wall_impact {sensor[-2:]} {source}", "dam_break_wall_impact", f"{sensor[-2:]}_mean_deviation_{source}",
+           0.05, IMPACT + ["params.H_over_dx=25"], IMPACT + ["params.H_over_dx=100"], resolution="H_over_dx")
+     for sensor in BUCHNER for source in BUCHNER[sensor]]
 NOT_YET = {
     "decelerating_channel": "not built: needs inflow/outflow or splitting-merging (Sun et al. 2019), see the note",
 }
 
 
+_RUNS = {}  # (case, overrides) -> the run: rows that read one run share it
+
+
 def run_check(check: Check, full: bool, report: Path):
     overrides = (check.full if full else check.quick) + ["output.frame_interval=null"] * (check.case != "dam_break")
     cfg = config.load(ROOT / "cases" / f"{check.case}.yaml", overrides)
-    folder = report / "runs" / check.name.replace(" ", "_").replace("+", "_")
-    result = run(cfg, folder, overwrite=True, echo=lambda *a: None)
+    key = (check.case, tuple(overrides))
+    if key not in _RUNS:
+        folder = report / "runs" / check.name.replace(" ", "_").replace("+", "_")
+        _RUNS[key] = run(cfg, folder, overwrite=True, echo=lambda *a: None)
+    result = _RUNS[key]
     value = result.metrics.get(check.metric)
     ok = value is not None and abs(value - check.target) <= check.bar
     resolution = f"{check.resolution} = {cfg.params.get(check.resolution, '?'):g}, N = {result.metrics['particles']}"
@@ -88,6 +105,8 @@ def plot_row(row, report: Path) -> Path | None:
     out = report / f"{row['check'].name.replace(' ', '_').replace('+', '_')}.png"
     if case == "dam_break":
         return Path(plot_front(folder)).rename(out)
+    if case == "dam_break_wall_impact":
+        return Path(plot_pressure(folder)).rename(out)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     if case in ("poiseuille", "couette"):
         prof = read_csv(folder / "profile.csv")

@@ -1,0 +1,42 @@
+name: dam_break_wall_impact
+description: >
+  2-D dam break against a wall (Buchner 2002, TU Delft PhD; the 2-D case of Colagrossi & Landrini 2003): a water
+  column H = 0.6 m high and 2H long at the back of a tank 5.366H long, walls 4H high. Gauges P1 and P2 on the
+  downstream wall, half a dx off its surface, scored against the experiment: p / (rho g H) against t sqrt(g / H)
+  in pressure.csv and metrics.json (P1_rise_time, P1_peak, P1_mean_deviation_<digitization>, likewise P2).
+params:
+  H: 0.6                   # column height (m)
+  H_over_dx: 50            # resolution
+  column: 2 * H            # column length (m)
+  tank: 5.366 * H          # tank length (m)
+  wall: 4 * H              # tank wall height (m): the run-up jet (up to ~3H with free-slip walls) stays inside
+  P1_y: 0.2 * H            # sensor heights on the downstream wall (PySPH and JAX-SPH place P1 at 0.2 H;
+  P2_y: (160 + 424) / 600 * H   # TrixiParticles P1 at 160/600 H, P2 at 584/600 H)
+  g: 9.81
+dim: 2
+dx: H / H_over_dx
+kernel: {type: wendland_c2, h_over_dx: 2.0}
+fluid: {rho0: 1000.0, c0: 10 * sqrt(2 * g * H)}
+gravity: [0.0, -g]
+geometry:
+  fluid:
+    - {lo: [0.0, 0.0], hi: [column, H]}
+  tank: {lo: [0.0, 0.0], hi: [tank, wall]}
+initial: {type: hydrostatic}
+# free-slip walls: with no-slip walls the artificial viscosity's boundary layer on the floor (nu = alpha h c0 / 8,
+# ~4000 x water at H/dx = 50) slows the surge (P1 rises at t sqrt(g/H) = 3.02 instead of the experiment's 2.49).
+# The repulsion keeps the run-up film (p ~ 0) out of the wall; without it a particle crosses the wall at the top.
+walls: {slip: free_slip, repulsion: 0.05}
+density_diffusion: {type: antuono, delta: 0.1}
+viscosity: {model: artificial, alpha: 0.02}
+reference: {U: sqrt(2 * g * H), L: H}
+probes:
+  pressure:
+    - {name: P1, position: [tank - 0.5 * H / H_over_dx, P1_y], reference: buchner_2002_P1}
+    - {name: P2, position: [tank - 0.5 * H / H_over_dx, P2_y], reference: buchner_2002_P2}
+time: {end: 7.0 * sqrt(H / g)}
+output:
+  frame_interval: 0.05
+  snapshot_interval: 0.5
+  color_by: pressure
+  color_range: [0.0, 1000 * g * H]

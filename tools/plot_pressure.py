@@ -1,0 +1,58 @@
+"""Pressure gauges of a run against Buchner 2002: RUN_DIR/pressure.png, one panel per gauge with a reference,
+p / (rho0 g H) against t sqrt(g / H) with every digitization of the sensor.
+
+    python tools/plot_pressure.py RUN_DIR [RUN_DIR ...]      (needs matplotlib: pip install -e ".[plots]")
+"""
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from taichi_sph import config  # noqa: E402
+from taichi_sph.output import read_csv  # noqa: E402
+from taichi_sph.references import BUCHNER, IMPACT_WINDOW, buchner  # noqa: E402
+
+
+def plot(run: Path) -> Path:
+    cfg = config.load(run / "config.yaml")
+    metrics = json.loads((run / "metrics.json").read_text())
+    gauges = [g for g in cfg.probes.pressure if g.reference is not None]
+    column = cfg.geometry.fluid[0]
+    H, g = column.hi[1] - column.lo[1], float(np.linalg.norm(cfg.gravity))
+    data = read_csv(run / "pressure.csv")
+    fig, axes = plt.subplots(len(gauges), 1, figsize=(7, 3.2 * len(gauges)), squeeze=False)
+    for ax, gauge in zip(axes[:, 0], gauges):
+        ax.plot(data["t"] * np.sqrt(g / H), data[gauge.name] / (cfg.fluid.rho0 * g * H), "-", color="C0", lw=1,
+                label=f"taichi-sph {gauge.name}, H/dx = {H / cfg.dx:.3g}")
+        for k, source in enumerate(BUCHNER[gauge.reference]):
+            tau, p = buchner(gauge.reference, source)
+            deviation = metrics.get(f"{gauge.name}_mean_deviation_{source}")
+            ax.plot(tau, p, "o", ms=3, mfc="none", color=f"C{k + 1}",
+                    label=f"Buchner 2002 ({source} digitization)" +
+                          (f": mean |dp| {deviation:.3f}" if deviation is not None else ""))
+        ax.axvspan(*IMPACT_WINDOW, color="0.9", zorder=0)
+        ax.set_xlabel(r"$t\,\sqrt{g/H}$")
+        ax.set_ylabel(r"$p / (\rho g H)$")
+        ax.set_xlim(0, max(7.0, float(data["t"].max() * np.sqrt(g / H))))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    out = run / "pressure.png"
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    for arg in sys.argv[1:]:
+        print(plot(Path(arg)))
