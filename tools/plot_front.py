@@ -6,13 +6,13 @@ import json
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
+
+from figures import main, save  # noqa: E402  (sets the Agg backend)
+import matplotlib.pyplot as plt  # noqa: E402
 
 from taichi_sph.output import read_csv  # noqa: E402
 from taichi_sph.references import KOSHIZUKA_OKA_FRONT, MARTIN_MOYCE_FRONT, front_reference  # noqa: E402
@@ -36,15 +36,8 @@ def plot(run: Path) -> Path:
         ax.set_title(f"mean error vs Martin & Moyce (T <= 2.5): {100 * metrics['front_error_mean']:.1f} %")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    out = run / "front.png"
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
-    return out
+    return save(fig, run / "front.png")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    for arg in sys.argv[1:]:
-        print(plot(Path(arg)))
+    main(plot, __doc__)

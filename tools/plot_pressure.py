@@ -7,14 +7,14 @@ import json
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
+
+from figures import main, save  # noqa: E402  (sets the Agg backend)
+import matplotlib.pyplot as plt  # noqa: E402
 
 from taichi_sph import config  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
@@ -44,15 +44,8 @@ def plot(run: Path) -> Path:
         ax.set_xlim(0, max(7.0, float(data["t"].max() * np.sqrt(g / H))))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    out = run / "pressure.png"
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
-    return out
+    return save(fig, run / "pressure.png")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    for arg in sys.argv[1:]:
-        print(plot(Path(arg)))
+    main(plot, __doc__)
