@@ -55,7 +55,8 @@ def resolve(cfg) -> Resolved:
     walls = bool(solids)
     on = {"gravity": cfg.gravity is not None and any(cfg.gravity), "walls": walls,
           "wall_friction": walls and cfg.walls.slip == "no_slip",
-          "wall_repulsion": walls and cfg.walls.repulsion > 0, "density_diffusion": cfg.density_diffusion.type != "none",
+          "wall_repulsion": walls and cfg.walls.repulsion > 0,
+          "density_diffusion": cfg.density_diffusion.type != "none",
           "shifting": cfg.shifting.type != "none", "viscosity": REGISTRY[cfg.viscosity.model].Model is not None,
           "conjugate_pressure": cfg.pressure_gradient == "conjugate", "fixed_dt": cfg.time.dt is not None}
     viscous_dt = cfg.time.viscous_factor * h**2 / eff.diffusivity if eff is not None and eff.diffusivity > 0 \

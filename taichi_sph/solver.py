@@ -361,7 +361,8 @@ class Solver:
     @ti.func
     def _shift(self):
         if ti.static(self.has_shifting):
-            self.shifting.apply(self.extremes[ti.static(_X["max_speed"])] * ti.cast(self.dt_step[None] > 0.0, self.p.dtype))
+            moved = ti.cast(self.dt_step[None] > 0.0, self.p.dtype)  # a step with dt = 0 shifts nothing
+            self.shifting.apply(self.extremes[ti.static(_X["max_speed"])] * moved)
 
     def _phases(self):
         """The step as (part, func): each func's loops are top-level loops of the one step kernel."""

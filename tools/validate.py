@@ -49,7 +49,8 @@ CHECKS = [
     Check("couette", "couette", "profile_error_final", 0.01, [], ["params.ny=80", "params.nx=24"], resolution="ny"),
     Check("dam_break", "dam_break", "front_error_mean", 0.05, ["params.a_over_dx=25", "time.end=0.25"],
           ["time.end=0.3"], resolution="a_over_dx"),
-    Check("dam_break koshizuka_oka", "dam_break", "front_error_mean_koshizuka_oka", 0.05,  # the other experiment, same run
+    # the other experiment, from the same run
+    Check("dam_break koshizuka_oka", "dam_break", "front_error_mean_koshizuka_oka", 0.05,
           ["params.a_over_dx=25", "time.end=0.25"], ["time.end=0.3"], resolution="a_over_dx"),
     Check("elliptical_drop", "elliptical_drop", "semi_axis_error", 0.02, [], ["params.R_over_dx=80"],
           resolution="R_over_dx"),
