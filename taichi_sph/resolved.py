@@ -13,8 +13,8 @@ from .viscosity import REGISTRY
 from .viscosity import effective as effective_viscosity
 from .viscosity.base import Effective
 
-FEATURES = ("gravity", "walls", "wall_friction", "wall_repulsion", "density_diffusion", "shifting", "viscosity",
-            "conjugate_pressure", "fixed_dt")  # what the solver compiles in (ti.static), by name
+FEATURES = ("gravity", "walls", "moving_walls", "wall_friction", "wall_repulsion", "density_diffusion", "shifting",
+            "viscosity", "conjugate_pressure", "fixed_dt")  # what the solver compiles in (ti.static), by name
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,7 @@ def resolve(cfg) -> Resolved:
     eff = effective_viscosity(cfg)
     walls = bool(solids)
     on = {"gravity": cfg.gravity is not None and any(cfg.gravity), "walls": walls,
+          "moving_walls": any(b.velocity and any(b.velocity) for b in cfg.geometry.walls),
           "wall_friction": walls and cfg.walls.slip == "no_slip",
           "wall_repulsion": walls and cfg.walls.repulsion > 0,
           "density_diffusion": cfg.density_diffusion.type != "none",

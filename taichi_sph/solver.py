@@ -51,8 +51,9 @@ from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
-ROW = SUMS + ("dissipation_power", "dissipated", "diffused", "wall_energy", "deepest", "t", "dt", "dt0", "t_comp",
-               "dissipated_comp", "diffused_comp")  # *_comp: the compensations of f32 running sums (else 0)
+RUNNING = ("t", "dissipated", "diffused", "wall_work")  # sums over the whole run (Running)
+ROW = SUMS + ("dissipation_power", "wall_energy", "deepest", "dt", "dt0") + RUNNING + \
+    tuple(f"{name}_comp" for name in RUNNING)  # *_comp: the compensations of f32 running sums (else 0)
 EXTREMES = ("max_speed", "max_acceleration")  # what the dt rule reads, by name: self.extremes[_X["max_speed"]]
 _X = {name: k for k, name in enumerate(EXTREMES)}
 COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite k, else 4 n
@@ -123,13 +124,21 @@ class Solver:
         has_f64 = backend.has_f64()
         real = ti.f64 if has_f64 else ti.f32
         self.real_sum = real
-        self.power = ti.field(real, ())  # viscous dissipation power sum_a m_a v_a . a_visc_a
-        self.dissipated = Running(real, not has_f64)  # its time integral
+        self.power = ti.field(real, ())  # viscous power sum_a m_a v_a . a_visc_a
+        self.moving_walls = physics.has("moving_walls")
+        if self.moving_walls:  # the viscous work of moving walls on the fluid, sum_a sum_(wall w) m_a v_w . a_visc_aw:
+            # in the viscous power, but work, not dissipation (their pressure forces meet the stored energy through
+            # continuity, as a fixed wall's do)
+            self.wall_viscous_power = ti.field(real, ())
+        self.dissipated = Running(real, not has_f64)  # the time integral of the power less the walls' viscous work
         # delta-SPH changes the stored energy by sum_a m_a (p_a / rho_a^2) D_a: its power and time integral
         self.diffusion_power = ti.field(real, ())
         self.diffused = Running(real, not has_f64)
         self.sums = ti.field(real, len(SUMS))
         self.time = Running(real, not has_f64)  # t
+        self.running = {"t": self.time, "dissipated": self.dissipated, "diffused": self.diffused}
+        if self.moving_walls:
+            self.running["wall_work"] = Running(real, not has_f64)
         self.t_stop = ti.field(real, ())  # no step goes past it (the next output time or the end)
         self.dt_step = ti.field(dtype, ())  # dt of the step being taken
         self.dt_first = ti.field(dtype, ())  # the rule's dt at the first step (0: none yet)
@@ -145,13 +154,15 @@ class Solver:
             extra["phi"] = dtype
         if self.has_shifting:
             extra.update(self.shifting.accumulator())
+        if self.moving_walls:
+            extra.update(wall_viscous_power=dtype)
         # v_i, rho_i: read once per particle; read per pair (LLVM vectorises the continuity pair loop) they were
         # 8-lane gathers, and the density pass took 12.0 instead of 10.2 ms at 1e5 particles
         self.Continuity = ti.types.struct(s=dtype, v_i=ti.types.vector(cfg.dim, dtype), rho_i=dtype,
                                           **(self.diffusion.accumulator() if self.has_diffusion else {}))
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
                                      p_i=dtype, inv_rho_i=dtype, **extra)
-        self.ParticleSums = ti.types.struct(power=real, wall_energy=real)  # a particle's share of the pass's sums
+        self.ParticleSums = ti.types.struct(power=real, wall_energy=real, wall_viscous_power=real)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         # fields read after a sort before they are recomputed: drho (the next step's density prediction), the
         # renormalised density gradient of the last force pass (by the next density pass), and acc after shifting
@@ -192,6 +203,7 @@ class Solver:
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
         f = self.kernel.F(r)  # once per pair: grad_i W_ij = -r_ij f
+        visc_before = acc.visc  # moving walls: this pair's viscous acceleration, for the wall's work
         inv_rho_j = 1.0 / self.p.rho[j]
         if ti.static(self.fused_gradient):
             if self.p.kind[j] == FLUID:
@@ -218,6 +230,9 @@ class Solver:
                 vij = self.p.vel[i] - self.walls.viscous_velocity(j)
                 for k in ti.static(range(len(self.viscous))):
                     acc.visc += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
+        if ti.static(self.moving_walls):
+            if self.p.kind[j] != FLUID:  # v_w = 0 for a fixed wall
+                acc.wall_viscous_power += (acc.visc - visc_before).dot(self.p.vel[j])
 
     # ------------------------------------------------------------ passes (loops of the calling kernel)
     @ti.func
@@ -246,6 +261,8 @@ class Solver:
     @ti.func
     def _force_pass(self):
         self.power[None] = 0.0
+        if ti.static(self.moving_walls):
+            self.wall_viscous_power[None] = 0.0
         if ti.static(self.has_repulsion):
             self.repulsion.energy[None] = 0.0
         for i in self.p.pos:
@@ -256,6 +273,8 @@ class Solver:
                 if ti.static(self.has_repulsion):
                     if sums.wall_energy > 0.0:
                         self.repulsion.energy[None] += sums.wall_energy
+                if ti.static(self.moving_walls):
+                    self.wall_viscous_power[None] += sums.wall_viscous_power
 
     @ti.func
     def _acceleration(self, i):
@@ -272,9 +291,12 @@ class Solver:
         if ti.static(self.has_gravity):
             a += self.gravity.value()
         self.p.acc[i] = a
-        out = self.ParticleSums(power=self.p.mass[i] * self.p.vel[i].dot(acc.visc), wall_energy=0.0)
+        out = self.ParticleSums(power=self.p.mass[i] * self.p.vel[i].dot(acc.visc), wall_energy=0.0,
+                                wall_viscous_power=0.0)
         if ti.static(self.has_repulsion):
             out.wall_energy = self.p.mass[i] * acc.phi
+        if ti.static(self.moving_walls):
+            out.wall_viscous_power = self.p.mass[i] * acc.wall_viscous_power
         return out
 
     @ti.func
@@ -356,7 +378,11 @@ class Solver:
             else:
                 self.time.add(dt)
             self.step_count[None] += 1
-            self.dissipated.add(dt * self.power[None])
+            if ti.static(self.moving_walls):
+                self.dissipated.add(dt * (self.power[None] - self.wall_viscous_power[None]))
+                self.running["wall_work"].add(dt * self.wall_viscous_power[None])
+            else:
+                self.dissipated.add(dt * self.power[None])
 
     @ti.func
     def _shift(self):
@@ -442,9 +468,12 @@ class Solver:
         counts[ti.static(COUNTS.index("reached"))] = ti.cast(self.time.get() >= self.t_stop[None], ti.i32)
         row[ti.static(ROW.index("dt"))] = dt
         row[ti.static(ROW.index("dt0"))] = self.dt_first[None]
-        for name, sum_ in ti.static((("t", self.time), ("dissipated", self.dissipated), ("diffused", self.diffused))):
-            row[ti.static(ROW.index(name))] = sum_.get()
-            row[ti.static(ROW.index(name + "_comp"))] = sum_.compensation()
+        for name in ti.static(RUNNING):
+            row[ti.static(ROW.index(name))] = 0.0
+            row[ti.static(ROW.index(name + "_comp"))] = 0.0
+            if ti.static(name in self.running):
+                row[ti.static(ROW.index(name))] = self.running[name].get()
+                row[ti.static(ROW.index(name + "_comp"))] = self.running[name].compensation()
 
     @ti.kernel
     def _read_clock(self, row: ti.types.ndarray(), counts: ti.types.ndarray()):
@@ -569,11 +598,12 @@ class Solver:
         self._row_state = self._state_from(values, counts)
         dissipated = 0.0 - got["dissipated"]  # the energy dissipated (>= 0): the running sum integrates the power
         budget = got["kinetic"] + got["potential"] + got["internal"] + got["wall_energy"] + dissipated - \
-            got["diffused"]
+            got["diffused"] - got["wall_work"]
         clock = self.row_clock
         return {"t": clock.t, "step": clock.steps, "dt": clock.dt, "dt_limit": clock.dt_limit,
                 **{k: got[k] for k in ("kinetic", "potential", "internal", "wall_energy", "dissipation_power")},
                 "dissipated": dissipated, "diffused": got["diffused"],
+                **({"wall_work": got["wall_work"]} if self.moving_walls else {}),  # the work of moving walls
                 "budget": budget, "max_speed": got["max_speed"], "max_density_deviation": got["max_density_deviation"]}
 
     def _state_from(self, row, counts) -> dict:
@@ -581,11 +611,11 @@ class Solver:
         clock = self._clock_from(row, counts)
         data = {"t": float(row[ROW.index("t")]), "steps": clock.steps,
                 "dt0": math.nan if clock.dt0 is None else clock.dt0}
-        for name in ("dissipated", "diffused"):
-            data[name] = float(row[ROW.index(name)])
+        for name in self.running:
+            if name != "t":
+                data[name] = float(row[ROW.index(name)])
         if self.time.compensated:  # the compensations of the f32 sums
-            data.update({f"{name}_comp": float(row[ROW.index(f"{name}_comp")]) for name in ("t", "dissipated",
-                                                                                          "diffused")})
+            data.update({f"{name}_comp": float(row[ROW.index(f"{name}_comp")]) for name in self.running})
         return data
 
     def _clock_state(self) -> dict:
@@ -615,9 +645,8 @@ class Solver:
 
     def restore(self, data: dict) -> None:
         self.state.put(data)
-        self.time.load(float(data["t"]), float(data.get("t_comp", 0.0)))
-        self.dissipated.load(float(data["dissipated"]), float(data.get("dissipated_comp", 0.0)))
-        self.diffused.load(float(data["diffused"]), float(data.get("diffused_comp", 0.0)))
+        for name, sum_ in self.running.items():
+            sum_.load(float(data.get(name, 0.0)), float(data.get(f"{name}_comp", 0.0)))
         self.step_count[None] = int(data["steps"])
         dt0 = float(data["dt0"])
         self.dt_first[None] = 0.0 if math.isnan(dt0) else dt0

@@ -107,3 +107,16 @@ def test_particle_leaving_the_domain_is_found_on_the_device():
     solver.step()  # the sort of the step sees it
     solver.diagnostics()
     assert "left the domain" in solver.health()
+
+
+def test_a_moving_wall_does_work_and_the_fluid_dissipates_it(tmp_path):
+    """Couette (cases/couette.yaml): the plate's viscous work is work (wall_work), not negative dissipation. Once
+    the flow is steady both rates are mu U0^2 Lx / L (measured within 0.01 %), and dissipated never falls."""
+    result = run_case("couette", tmp_path, "output.frame_interval=null", "output.snapshot_interval=null")
+    d = read_csv(result.folder / "diagnostics.csv")
+    mu, U0, L, Lx = 1e-3, 1.25e-5, 1e-3, 16 * 1e-3 / 40  # couette.yaml: rho0 nu, the plate speed, L, nx dx
+    steady = d["t"] > 0.75  # the start-up decays as exp(-pi^2 nu t / L^2): to 6e-4 by t = 0.75 s
+    for column in ("dissipated", "wall_work"):
+        rate = np.polyfit(d["t"][steady], d[column][steady], 1)[0]
+        assert rate == pytest.approx(mu * U0**2 * Lx / L, rel=0.01), column
+    assert np.all(np.diff(d["dissipated"]) >= 0)
