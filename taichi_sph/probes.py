@@ -12,7 +12,7 @@ from . import output, references
 from .config import ConfigError
 from .gauges import Gauges, SurfaceLines
 from .particles import FLUID
-from .resolved import resolve
+from .resolved import fluid_span, resolve
 
 
 class FrontProbe:
@@ -91,8 +91,9 @@ class ExtensionalProbe:
 
 
 class AcousticDecayProbe:
-    """Standing acoustic wave in a periodic box: the wave energy E = E_kin + E_int decays as exp(-2 Gamma t) with
-    Gamma = (lambda + 2 mu) k^2 / (2 rho0); Gamma is fitted from log E over the run."""
+    """Standing acoustic wave, one wavelength across the fluid (a periodic box, or between walls): the wave energy
+    E = E_kin + E_int decays as exp(-2 Gamma t) with Gamma = (lambda + 2 mu) k^2 / (2 rho0); Gamma is fitted from
+    log E over the run."""
 
     @staticmethod
     def requires(cfg):
@@ -101,8 +102,8 @@ class AcousticDecayProbe:
         return None
 
     def __init__(self, cfg, solver, folder, resume):
-        lo, hi = solver.domain
-        k = 2.0 * math.pi / (hi[0] - lo[0])
+        lo, hi = fluid_span(cfg)
+        k = 2.0 * math.pi / (hi - lo)
         eff = solver.physics.effective
         self.expected = (eff.lam + 2.0 * eff.mu) * k**2 / (2.0 * cfg.fluid.rho0)
         self.t, self.E = [], []

@@ -66,6 +66,11 @@ def resolve(cfg) -> Resolved:
                     effective=eff, viscous_dt=viscous_dt, features=frozenset(k for k, v in on.items() if v))
 
 
+def fluid_span(cfg, axis: int = 0):
+    """(lo, hi) of the fluid blocks along an axis: the box an initial wave fits (between walls, or a period)."""
+    return min(b.lo[axis] for b in cfg.geometry.fluid), max(b.hi[axis] for b in cfg.geometry.fluid)
+
+
 def _wall_layers(cfg) -> int:
     tank = cfg.geometry.tank
     if tank is not None and tank.layers is not None:

@@ -18,7 +18,7 @@ import numpy as np
 
 from .config import CaseConfig, ConfigError
 from .particles import FLUID, WALL
-from .resolved import Solid, lattice_axes, resolve
+from .resolved import Solid, fluid_span, lattice_axes, resolve
 
 # memory a particle takes, per dimension in f32 (Taichi fields and the numpy scene; twice in f64): the slope of peak
 # RSS over a_over_dx = 50, 200, 400 of the 2-D dam break is 243 bytes a particle
@@ -168,7 +168,8 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
         if init.type == "elliptical_drop":  # p = rho0 A0^2 (R^2 - r^2) / 2 (Monaghan 1994)
             R = 0.5 * (x[:, 0].max() - x[:, 0].min() + cfg.dx)
             p = p_b + 0.5 * rho0 * init.U**2 * (R**2 - np.sum((x - centre) ** 2, axis=1))
-    elif init.type == "acoustic_wave":
-        vel[:, 0] = init.U * np.sin(2.0 * math.pi * (x[:, 0] - lo[0]) / (hi[0] - lo[0]))
+    elif init.type == "acoustic_wave":  # a wavelength across the fluid: u = 0 at walls bounding it, or periodic
+        x_lo, x_hi = fluid_span(cfg)
+        vel[:, 0] = init.U * np.sin(2.0 * math.pi * (x[:, 0] - x_lo) / (x_hi - x_lo))
     return p, vel
 

@@ -230,6 +230,10 @@ class Solver:
                 vij = self.p.vel[i] - self.walls.viscous_velocity(j)
                 for k in ti.static(range(len(self.viscous))):
                     acc.visc += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
+            else:  # free-slip walls: the terms whose wall pair does not depend on the slip
+                for k in ti.static(range(len(self.viscous))):
+                    if ti.static(self.viscous[k].at_every_wall):
+                        acc.visc += self.viscous[k].wall_pair(i, j, dr, r, f, acc.visc * 0.0)
         if ti.static(self.moving_walls):
             if self.p.kind[j] != FLUID:  # v_w = 0 for a fixed wall
                 acc.wall_viscous_power += (acc.visc - visc_before).dot(self.p.vel[j])

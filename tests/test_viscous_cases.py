@@ -33,3 +33,22 @@ def test_acoustic_decay_rate_within_5_percent(tmp_path, viscosity):
     result = run_case("acoustic_decay", tmp_path, f"viscosity={viscosity}", "time.end=1.0",
                       "output.frame_interval=null")
     assert result.metrics["gamma_relative_error"] < 0.05, result.metrics
+
+
+ACOUSTIC_WALLS = ["domain={lo: [-4 * L / nx, 0.0], hi: [L + 4 * L / nx, 12 * L / nx], periodic: [false, true]}",
+                  "geometry.walls=[{lo: [-4 * L / nx, 0.0], hi: [0.0, 12 * L / nx]}, "
+                  "{lo: [L, 0.0], hi: [L + 4 * L / nx, 12 * L / nx]}]", "walls.slip=no_slip",
+                  "viscosity.bulk={kappa: 0.1}", "time.end=1.0", "output.frame_interval=null",
+                  "output.snapshot_interval=null"]
+
+
+def test_bulk_term_next_to_walls_keeps_the_acoustic_decay_rate(tmp_path):
+    """A standing acoustic wave between two walls (u = 0 there, an antinode of div v), MG + bulk (lambda = 0.09):
+    the wall particle takes the fluid particle's s (a zero normal gradient of div v). With no-slip walls, whose
+    velocity mirror is odd in the normal component as an impermeable wall's must be, the decay rate converges to
+    (lambda + 2 mu) k^2 / (2 rho0): 16 %, 6.8 %, 3.4 % off at nx = 25, 50, 100. With free-slip walls it stays 7 %
+    low (the normal velocity has no mirror there)."""
+    from helpers import run_case
+    errors = {nx: run_case("acoustic_decay", tmp_path / f"nx{nx}", *ACOUSTIC_WALLS, f"params.nx={nx}").metrics
+              ["gamma_relative_error"] for nx in (50, 100)}
+    assert errors[100] < 0.05 and errors[100] < 0.6 * errors[50], errors

@@ -8,7 +8,9 @@ sum_j V_j (s_i + s_j) grad_i W_ij -> grad s = -grad(div v), so the term adds lam
 2 mu grad(div v): together rho a = mu lap(v) + (mu + lambda) grad(div v) with lambda = kappa - 2 mu / n.
 Its dissipation power is -lambda_SPH sum_i V_i s_i^2; with MG's it is <= 0 for every velocity field exactly
 when kappa >= 0 (uniform expansion v = c x gives P = -kappa (div v)^2 |Omega|). A wall particle takes the s of
-the fluid particle it faces.
+the fluid particle it faces: s_w = s_i completes the kernel support, so a uniform s gives no force next to a
+wall, and the wall imposes a zero normal gradient of div v (the condition of a standing wave's antinode at a wall;
+tested on an acoustic wave between walls, free-slip and no-slip). It applies at every wall, free-slip too.
 """
 from dataclasses import dataclass, field
 from typing import Annotated as A
@@ -42,6 +44,8 @@ def check(params: Params, path: str) -> None:
 
 @ti.data_oriented
 class Model(Term):
+    at_every_wall = True  # the divergence's wall condition holds whatever the slip
+
     def __init__(self, params: Params, effective, ctx, particles):
         self.lambda_sph = effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu
         self.p = particles
