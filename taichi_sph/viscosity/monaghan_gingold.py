@@ -15,7 +15,9 @@ from .physical import check_shear as check
 from .physical import shear_effective
 
 ROW = Row("`nu` or `mu`, optional `bulk`", "Monaghan-Gingold 1983 with K = 2 (n + 2): "
-          "`mu lap(v) + 2 mu grad(div v)`", "mu", "linear and angular momentum")
+          "`mu lap(v) + 2 mu grad(div v)`; K is the continuum value, and at h = 2 dx the lattice sum misses the "
+          "limit by ~2 % for every dx (verify --h-over-dx 2: 2.1 / 1.9 % at nx = 80 / 160): use h >= 3 dx "
+          "(Poiseuille 3.6-3.8 % -> 0.9-1.1 %)", "mu", "linear and angular momentum")
 
 LAMBDA_OVER_MU = 1.0  # the second viscosity its continuum limit implies
 
