@@ -1,4 +1,5 @@
 """Shipped reference data (taichi_sph/data, sources in each file's first line) and comparisons against it."""
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -115,3 +116,55 @@ def elliptical_drop(t: float, A0: float, R: float, steps: int = 2000):
         k4 = rate(y + dt * k3)
         y = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
     return float(y[0]), float(R * R / y[0])
+
+
+@dataclass(frozen=True)
+class DeceleratingChannel:
+    """The seed's unidirectional compression-expansion flow (issue 13; ../shared/seed, "Verification. 2D.
+    Unidirectional flow"), exact for p = c0^2 (rho - rho0) + p_b with nu = mu / rho and lambda' = lambda / rho constant:
+
+        sigma = lambda' / nu, k = pi / L, alpha^2 = (sigma + 2) / (sigma + 3), b = k / sqrt((sigma + 2)(sigma + 3)),
+        u = U0 cosh(b x) / cosh(b x0) sin(k y) exp(-nu alpha^2 k^2 t),  v = 0,  rho = rho0 cosh(b x0) / cosh(b x),
+        f_x = b [(U0^2 / 2) sinh(2 b x) / cosh(b x0)^2 sin(k y)^2 exp(-2 nu alpha^2 k^2 t) - c0^2 tanh(b x)],
+        f_y = -(nu + lambda') d2u/dxdy  (the talk writes f_x only; with v = 0 the y equation needs this too).
+
+    rho u does not depend on x, so continuity holds exactly; the kinetic energy decays at 2 nu alpha^2 k^2. The
+    momentum equation it solves is rho Du/Dt = -grad p + rho [nu lap(v) + (nu + lambda') grad(div v)] + rho f: nu
+    applied at each point, not the divergence of a Newtonian stress with mu = rho nu, whose grad mu terms leave a
+    0.4-1 % residual (tests/test_references.py)."""
+    U0: float
+    L: float
+    x0: float
+    nu: float
+    lam: float  # lambda' (m^2/s)
+    c0: float
+    rho0: float
+
+    @property
+    def k(self):
+        return np.pi / self.L
+
+    @property
+    def b(self):
+        s = self.lam / self.nu
+        return self.k / np.sqrt((s + 2.0) * (s + 3.0))
+
+    @property
+    def decay(self):
+        """nu alpha^2 k^2, the velocity's decay rate."""
+        s = self.lam / self.nu
+        return self.nu * (s + 2.0) / (s + 3.0) * self.k**2
+
+    def velocity(self, x, y, t):
+        return self.U0 * np.cosh(self.b * x) / np.cosh(self.b * self.x0) * np.sin(self.k * y) * np.exp(-self.decay * t)
+
+    def density(self, x):
+        return self.rho0 * np.cosh(self.b * self.x0) / np.cosh(self.b * x)
+
+    def force(self, x, y, t):
+        """(f_x, f_y), per unit mass."""
+        b, k, e = self.b, self.k, np.exp(-self.decay * t)
+        fx = b * (0.5 * self.U0**2 * np.sinh(2 * b * x) / np.cosh(b * self.x0) ** 2 * np.sin(k * y) ** 2 * e**2
+                  - self.c0**2 * np.tanh(b * x))
+        d2u = self.U0 * b * k * np.sinh(b * x) / np.cosh(b * self.x0) * np.cos(k * y) * e
+        return fx, -(self.nu + self.lam) * d2u
