@@ -299,9 +299,20 @@ class _GaugeProbe:
     """Gauges write a row at every diagnostics row, or every ``probes.pressure_interval`` of simulated time (the run
     lands on those times and calls ``sample``)."""
 
-    def __init__(self, cfg, folder, resume, file: str):
+    def __init__(self, cfg, folder, resume, file: str, names):
         self.interval = cfg.probes.pressure_interval
+        self.names = list(names)
+        old = output.read_csv(folder / file) if resume and (folder / file).is_file() else None
+        self.times = list(old["t"]) if old else []  # every row so far, by gauge name (read back on resume)
+        self.history = {name: list(old[name]) if old else [] for name in self.names}
         self.log = output.CsvLog(folder / file, append=resume)
+
+    def _write(self, t, values) -> None:
+        self.times.append(t)
+        row = {name: float(v) for name, v in zip(self.names, values)}
+        for name, v in row.items():
+            self.history[name].append(v)
+        self.log.write({"t": t, **row})
 
     @staticmethod
     def _names(gauges):
@@ -332,24 +343,16 @@ class PressureProbe(_GaugeProbe):
         return _GaugeProbe._names(cfg.probes.pressure)
 
     def __init__(self, cfg, solver, folder, resume):
-        super().__init__(cfg, folder, resume, "pressure.csv")
         self.spec = cfg.probes.pressure
-        self.names = [g.name for g in self.spec]
+        super().__init__(cfg, folder, resume, "pressure.csv", [g.name for g in self.spec])
         self.gauges = Gauges(solver, np.array([g.position for g in self.spec], float))
-        column = cfg.geometry.fluid[0]
         g = float(np.linalg.norm(cfg.gravity)) if cfg.gravity else 0.0
-        self.H = column.hi[1] - column.lo[1]  # the impact's scales: rho0 g H and sqrt(H / g)
-        self.p_scale, self.t_scale = cfg.fluid.rho0 * g * self.H, math.sqrt(g / self.H) if g else 0.0
-        old = output.read_csv(folder / "pressure.csv") if resume and (folder / "pressure.csv").is_file() else None
-        self.times = list(old["t"]) if old else []
-        self.history = {name: list(old[name]) if old else [] for name in self.names}
+        bottom, top = fluid_span(cfg, 1)
+        H = top - bottom  # the impact's scales: rho0 g H and sqrt(H / g)
+        self.p_scale, self.t_scale = cfg.fluid.rho0 * g * H, math.sqrt(g / H) if g else 0.0
 
     def sample(self, t):
-        pressure, _ = self.gauges.measure()
-        self.times.append(t)
-        for name, p in zip(self.names, pressure):
-            self.history[name].append(float(p))
-        self.log.write({"t": t, **{name: float(p) for name, p in zip(self.names, pressure)}})
+        self._write(t, self.gauges.measure()[0])
 
     def finish(self):
         super().finish()
@@ -378,24 +381,17 @@ class HeightProbe(_GaugeProbe):
         return _GaugeProbe._names(cfg.probes.height)
 
     def __init__(self, cfg, solver, folder, resume):
-        super().__init__(cfg, folder, resume, "height.csv")
         self.gauges = cfg.probes.height
+        super().__init__(cfg, folder, resume, "height.csv", [g.name for g in self.gauges])
         feet = [[g.x] if g.z is None else [g.x, g.z] for g in self.gauges]
         self.lines = SurfaceLines(solver, feet, cfg.dx)
-        self.bottom = min(b.lo[1] for b in cfg.geometry.fluid)
+        self.bottom, top = fluid_span(cfg, 1)
+        self.column = top - self.bottom  # n^2 a for a dam break
         if cfg.probes.front is not None:
             self.a, self.g = cfg.probes.front.a, float(np.linalg.norm(cfg.gravity))
-            self.column = max(b.hi[1] for b in cfg.geometry.fluid) - self.bottom  # n^2 a
-        old = output.read_csv(folder / "height.csv") if resume and (folder / "height.csv").is_file() else None
-        self.times = list(old["t"]) if old else []
-        self.history = {g.name: list(old[g.name]) if old else [] for g in self.gauges}
 
     def sample(self, t):
-        heights = self.lines.elevations()
-        self.times.append(t)
-        for gauge, y in zip(self.gauges, heights):
-            self.history[gauge.name].append(float(y))
-        self.log.write({"t": t, **{g.name: float(y) for g, y in zip(self.gauges, heights)}})
+        self._write(t, self.lines.elevations())
 
     def finish(self):
         super().finish()

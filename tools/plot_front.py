@@ -18,6 +18,7 @@ import numpy as np  # noqa: E402
 
 from taichi_sph.output import read_csv  # noqa: E402
 from taichi_sph import config  # noqa: E402
+from taichi_sph.resolved import fluid_span  # noqa: E402
 from taichi_sph.references import (KOSHIZUKA_OKA_FRONT, MARTIN_MOYCE_FRONT, MARTIN_MOYCE_HEIGHT,  # noqa: E402
                                    front_reference)
 
@@ -51,8 +52,8 @@ def residual_column(ax, run: Path, gauges, metrics) -> None:
     """Height gauges scored against Martin & Moyce's residual column: H / (n^2 a) against t sqrt(g / a)."""
     cfg = config.load(run / "config.yaml")
     a, g = cfg.probes.front.a, float(np.linalg.norm(cfg.gravity))
-    bottom = min(b.lo[1] for b in cfg.geometry.fluid)
-    column = max(b.hi[1] for b in cfg.geometry.fluid) - bottom
+    bottom, top = fluid_span(cfg, 1)
+    column = top - bottom
     height = read_csv(run / "height.csv")
     for name in gauges:
         ax.plot(height["t"] * np.sqrt(g / a), (height[name] - bottom) / column, "-",

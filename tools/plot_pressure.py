@@ -19,14 +19,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 from taichi_sph import config  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
 from taichi_sph.references import BUCHNER, IMPACT_WINDOW, buchner  # noqa: E402
+from taichi_sph.resolved import fluid_span  # noqa: E402
 
 
 def plot(run: Path) -> Path:
     cfg = config.load(run / "config.yaml")
     metrics = json.loads((run / "metrics.json").read_text())
     gauges = [g for g in cfg.probes.pressure if g.reference is not None]
-    column = cfg.geometry.fluid[0]
-    H, g = column.hi[1] - column.lo[1], float(np.linalg.norm(cfg.gravity))
+    bottom, top = fluid_span(cfg, 1)
+    H, g = top - bottom, float(np.linalg.norm(cfg.gravity))
     data = read_csv(run / "pressure.csv")
     fig, axes = plt.subplots(len(gauges), 1, figsize=(7, 3.2 * len(gauges)), squeeze=False)
     for ax, gauge in zip(axes[:, 0], gauges):
