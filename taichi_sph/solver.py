@@ -203,7 +203,6 @@ class Solver:
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
         f = self.kernel.F(r)  # once per pair: grad_i W_ij = -r_ij f
-        visc_before = acc.visc  # moving walls: this pair's viscous acceleration, for the wall's work
         inv_rho_j = 1.0 / self.p.rho[j]
         if ti.static(self.fused_gradient):
             if self.p.kind[j] == FLUID:
@@ -226,17 +225,19 @@ class Solver:
                 vij = self.p.vel[i] - self.p.vel[j]
                 for k in ti.static(range(len(self.viscous))):
                     acc.visc += self.viscous[k].pair(i, j, dr, r, f, vij)
-            elif ti.static(self.wall_friction):
-                vij = self.p.vel[i] - self.walls.viscous_velocity(j)
-                for k in ti.static(range(len(self.viscous))):
-                    acc.visc += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
-            else:  # free-slip walls: the terms whose wall pair does not depend on the slip
-                for k in ti.static(range(len(self.viscous))):
-                    if ti.static(self.viscous[k].at_every_wall):
-                        acc.visc += self.viscous[k].wall_pair(i, j, dr, r, f, acc.visc * 0.0)
-        if ti.static(self.moving_walls):
-            if self.p.kind[j] != FLUID:  # v_w = 0 for a fixed wall
-                acc.wall_viscous_power += (acc.visc - visc_before).dot(self.p.vel[j])
+            else:
+                a_wall = dr * 0.0
+                if ti.static(self.wall_friction):
+                    vij = self.p.vel[i] - self.walls.viscous_velocity(j)
+                    for k in ti.static(range(len(self.viscous))):
+                        a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
+                else:  # free-slip walls: the terms whose wall pair does not depend on the slip
+                    for k in ti.static(range(len(self.viscous))):
+                        if ti.static(self.viscous[k].at_every_wall):
+                            a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, dr * 0.0)
+                acc.visc += a_wall
+                if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
+                    acc.wall_viscous_power += a_wall.dot(self.p.vel[j])
 
     # ------------------------------------------------------------ passes (loops of the calling kernel)
     @ti.func
