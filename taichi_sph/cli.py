@@ -45,6 +45,8 @@ def parser() -> argparse.ArgumentParser:
     ver.add_argument("--resolutions", type=int, nargs="+", help="nx per side (default 32 64 128 in 2-D, 16 24 32 in 3-D)")
     ver.add_argument("--h-over-dx", type=float, help="default 4 in 2-D, 2 in 3-D")
     ver.add_argument("--perturb", type=float, default=0.0, help="random lattice displacement, in dx")
+    ver.add_argument("--density-wave", type=float, help="amplitude A of rho = rho0 (1 + A sin(2 pi x)) "
+                     "(default: 0.1 for the kinematic forms, 0 else)")
     return ap
 
 
@@ -120,11 +122,12 @@ def _verify(args) -> int:
             if name not in models:
                 raise config.ConfigError(f"--models: unknown model {name!r}; known: {', '.join(models)}")
             try:
-                rows += convergence(name, dim, resolutions, h_over_dx, args.perturb)
+                rows += convergence(name, dim, resolutions, h_over_dx, args.perturb, args.density_wave)
             except config.ConfigError as err:
                 raise config.ConfigError(f"--resolutions {' '.join(map(str, resolutions))} with --h-over-dx "
                                          f"{h_over_dx:g}: {err}") from None
-    print("relative rms error of a_visc against mu lap(v) + (mu + lambda) grad(div v), periodic unit box")
+    print("relative rms error of a_visc against (mu lap(v) + (mu + lambda) grad(div v)) / rho (kinematic form: "
+          "nu lap(v) + ...), periodic unit box")
     print(format_table(rows))
     return 0
 

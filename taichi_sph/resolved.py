@@ -13,7 +13,7 @@ from .viscosity import REGISTRY
 from .viscosity import effective as effective_viscosity
 from .viscosity.base import Effective
 
-FEATURES = ("gravity", "walls", "moving_walls", "wall_friction", "wall_repulsion", "density_diffusion", "shifting",
+FEATURES = ("gravity", "body_force", "relaxation", "walls", "moving_walls", "wall_friction", "wall_repulsion", "density_diffusion", "shifting",
             "viscosity", "conjugate_pressure", "fixed_dt")  # what the solver compiles in (ti.static), by name
 
 
@@ -53,7 +53,8 @@ def resolve(cfg) -> Resolved:
     lo, hi, periodic = _grid_box(cfg, solids, support)
     eff = effective_viscosity(cfg)
     walls = bool(solids)
-    on = {"gravity": cfg.gravity is not None and any(cfg.gravity), "walls": walls,
+    on = {"gravity": cfg.gravity is not None and any(cfg.gravity), "body_force": cfg.body_force is not None,
+          "relaxation": cfg.relaxation is not None, "walls": walls,
           "moving_walls": any(b.velocity and any(b.velocity) for b in cfg.geometry.walls),
           "wall_friction": walls and cfg.walls.slip == "no_slip",
           "wall_repulsion": walls and cfg.walls.repulsion > 0,

@@ -5,8 +5,9 @@ at lo + (k + 1/2) dx), wall blocks (plates, optionally sliding in their plane) a
 tank whose walls are ``layers`` lattice rows of dummy particles outside its box. Named initial fields:
 ``rest``, ``hydrostatic`` (p = p_b + rho0 |g| (y_top - y) in each block), ``taylor_green``, ``extensional``
 (u = U (x - x_c), v = -U (y - y_c) about the centre of the fluid), ``elliptical_drop`` (u = -U x, v = U y,
-p = rho0 U^2 (R^2 - r^2) / 2) and ``acoustic_wave`` (u = U sin(k (x - x_lo)),
-k = 2 pi / domain length, rho = rho0: a standing acoustic wave).
+p = rho0 U^2 (R^2 - r^2) / 2), ``acoustic_wave`` (u = U sin(k (x - x_lo)),
+k = 2 pi / domain length, rho = rho0: a standing acoustic wave) and ``decelerating_channel`` (the exact flow of
+``body_force`` at t = 0, on a lattice stretched along x so that the spacing is 1 / rho: equal masses).
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .body_force import exact_flow
 from .config import CaseConfig, ConfigError
 from .particles import FLUID, WALL
 from .resolved import Solid, fluid_span, lattice_axes, resolve
@@ -138,14 +140,35 @@ def build(cfg: CaseConfig) -> Scene:
     wall_vel = np.concatenate(wall_vel) if wall_vel else np.zeros((0, n))
     lo, hi, periodic = np.asarray(physics.lo), np.asarray(physics.hi), physics.periodic
 
+    mass_f = None
+    if cfg.initial.type == "decelerating_channel":
+        fluid, mass_f = channel_lattice(cfg, fluid)
     p, vel = _initial(cfg, fluid, tops, lo, hi)
     rho_f = rho0 + (p - cfg.fluid.p_b) / cfg.fluid.c0**2
     pos = np.concatenate([fluid, walls])
     rho = np.concatenate([rho_f, np.full(len(walls), rho0)])
     vel = np.concatenate([vel, wall_vel])
     kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.int8)
-    return Scene(pos=pos, vel=vel, rho=rho, mass=rho * dx**n, kind=kind, lo=lo, hi=hi, periodic=periodic,
+    mass = rho * dx**n
+    if mass_f is not None:
+        mass[:len(fluid)] = mass_f
+    return Scene(pos=pos, vel=vel, rho=rho, mass=mass, kind=kind, lo=lo, hi=hi, periodic=periodic,
                  solids=list(physics.solids))
+
+
+def channel_lattice(cfg: CaseConfig, x: np.ndarray):
+    """The fluid lattice stretched along x so that each column carries the same mass of the exact density
+    rho = rho0 cosh(b x0) / cosh(b x): the mass coordinate int rho dx = rho0 cosh(b x0) gd(b x) / b (gd, the
+    Gudermannian 2 atan(tanh(z / 2))) is uniform over the columns. Returns the points and their (equal) masses."""
+    flow, (lo, hi) = exact_flow(cfg), fluid_span(cfg)
+    b = flow.b
+    gd = lambda z: 2.0 * np.arctan(np.tanh(0.5 * z))  # noqa: E731
+    share = (x[:, 0] - lo) / (hi - lo)  # the cell-centred columns' share of the span
+    phi = gd(b * lo) + share * (gd(b * hi) - gd(b * lo))
+    out = x.copy()
+    out[:, 0] = 2.0 * np.arctanh(np.tan(0.5 * phi)) / b
+    mean_rho = flow.rho0 * math.cosh(b * flow.x0) * (gd(b * hi) - gd(b * lo)) / (b * (hi - lo))
+    return out, np.full(len(x), mean_rho * cfg.dx**cfg.dim)
 
 
 def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
@@ -171,5 +194,9 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
     elif init.type == "acoustic_wave":  # a wavelength across the fluid: u = 0 at walls bounding it, or periodic
         x_lo, x_hi = fluid_span(cfg)
         vel[:, 0] = init.U * np.sin(2.0 * math.pi * (x[:, 0] - x_lo) / (x_hi - x_lo))
+    elif init.type == "decelerating_channel":
+        flow = exact_flow(cfg)
+        vel[:, 0] = flow.velocity(x[:, 0], x[:, 1], 0.0)
+        p = p_b + cfg.fluid.c0**2 * (flow.density(x[:, 0]) - rho0)
     return p, vel
 

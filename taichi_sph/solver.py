@@ -2,7 +2,7 @@
 
 Equations (PHYSICS.md), for fluid particle a:
     drho_a/dt = rho_a sum_b V_b v_ab . grad_a W_ab  [+ delta-SPH diffusion]
-    dv_a/dt   = -sum_b m_b P_ab grad_a W_ab + a_visc_a + g,
+    dv_a/dt   = -sum_b m_b P_ab grad_a W_ab + a_visc_a + g [+ f(x_a, t), a body force field]
     P_ab = p_a / rho_a^2 + p_b / rho_b^2  (pressure_gradient: symmetric, the default)
     P_ab = (p_a + p_b) / (rho_a rho_b)    (pressure_gradient: conjugate; the delta-SPH pair, Antuono et al. 2010)
 The conjugate form is the energy conjugate of this continuity form: the pressure work equals minus the change of
@@ -24,7 +24,9 @@ instead leaves a first-order error (measured: differences falling by 2.6 instead
 Time step: dt = min(C_cfl h / (c0 + |v|max), C_visc h^2 / nu, C_force sqrt(h / |a|max), the margin rule).
 The whole step is one kernel launch: its parts are the top-level loops of one kernel, the dt rule runs on the
 device, and the host reads the clock once per batch of steps (``Clock``) and the state only to write it.
-Only the features a scene asks for are compiled in (``ti.static``) and allocated.
+Only the features a scene asks for are compiled in (``ti.static``) and allocated. A body force field is taken at
+(x^(n+1), t^(n+1)) with the forces; its work sum_a m_a v_a . f enters the budget (``body_work``), as does the
+energy the relaxation zones' resets put in (``relaxed``: velocity at x^(n+1/2) and x^(n+1), density at x^(n+1)).
 """
 
 import math
@@ -35,7 +37,7 @@ import numpy as np
 import taichi as ti
 
 from . import backend
-from .body_force import BodyForce
+from .body_force import BodyForce, ChannelForce, exact_flow
 from .diffusion import DensityDiffusion
 from .eos import StateEquation
 from .kernels import SmoothingKernel
@@ -43,6 +45,7 @@ from .neighbors import SKIN, CellGrid
 from .particles import FLUID, Particles
 from .scene import build
 from .shifting import Shifting
+from .relaxation import Relaxation
 from .resolved import resolve
 from .viscosity import terms as viscous_terms
 from .running import Running
@@ -51,7 +54,7 @@ from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
-RUNNING = ("t", "dissipated", "diffused", "wall_work")  # sums over the whole run (Running)
+RUNNING = ("t", "dissipated", "diffused", "wall_work", "body_work", "relaxed")  # sums over the whole run (Running)
 ROW = SUMS + ("dissipation_power", "wall_energy", "deepest", "dt", "dt0") + RUNNING + \
     tuple(f"{name}_comp" for name in RUNNING)  # *_comp: the compensations of f32 running sums (else 0)
 EXTREMES = ("max_speed", "max_acceleration")  # what the dt rule reads, by name: self.extremes[_X["max_speed"]]
@@ -94,6 +97,7 @@ class Solver:
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None
+        self.body = ChannelForce(exact_flow(cfg)) if physics.has("body_force") else None
         self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
                                 physics.has("wall_friction")) if physics.has("walls") else None
         self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx,
@@ -110,6 +114,7 @@ class Solver:
         self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
         # compile-time switches
         self.has_gravity = self.gravity is not None
+        self.has_body_force = self.body is not None
         self.conjugate_pressure = physics.has("conjugate_pressure")
         self.has_diffusion = self.diffusion is not None
         self.check_crossing = self.crossing is not None
@@ -139,6 +144,14 @@ class Solver:
         self.running = {"t": self.time, "dissipated": self.dissipated, "diffused": self.diffused}
         if self.moving_walls:
             self.running["wall_work"] = Running(real, not has_f64)
+        if self.has_body_force:  # the work of the body force field, sum_a m_a v_a . f(x_a, t)
+            self.body_power = ti.field(real, ())
+            self.running["body_work"] = Running(real, not has_f64)
+        self.relaxation = Relaxation(cfg.relaxation.interior, self.body, self.p, self.eos, real) \
+            if physics.has("relaxation") else None
+        self.has_relaxation = self.relaxation is not None
+        if self.has_relaxation:  # the energy the buffer zones put in
+            self.running["relaxed"] = Running(real, not has_f64)
         self.t_stop = ti.field(real, ())  # no step goes past it (the next output time or the end)
         self.dt_step = ti.field(dtype, ())  # dt of the step being taken
         self.dt_first = ti.field(dtype, ())  # the rule's dt at the first step (0: none yet)
@@ -162,7 +175,7 @@ class Solver:
                                           **(self.diffusion.accumulator() if self.has_diffusion else {}))
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
                                      p_i=dtype, inv_rho_i=dtype, **extra)
-        self.ParticleSums = ti.types.struct(power=real, wall_energy=real, wall_viscous_power=real)
+        self.ParticleSums = ti.types.struct(power=real, wall_energy=real, wall_viscous_power=real, body_power=real)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         # fields read after a sort before they are recomputed: drho (the next step's density prediction), the
         # renormalised density gradient of the last force pass (by the next density pass), and acc after shifting
@@ -270,9 +283,13 @@ class Solver:
             self.wall_viscous_power[None] = 0.0
         if ti.static(self.has_repulsion):
             self.repulsion.energy[None] = 0.0
+        if ti.static(self.has_body_force):
+            self.body_power[None] = 0.0
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 sums = self._acceleration(i)
+                if ti.static(self.has_body_force):
+                    self.body_power[None] += sums.body_power
                 if ti.static(self.has_viscosity):
                     self.power[None] += sums.power
                 if ti.static(self.has_repulsion):
@@ -295,9 +312,14 @@ class Solver:
         a = acc.a + acc.visc
         if ti.static(self.has_gravity):
             a += self.gravity.value()
+        body_power = 0.0
+        if ti.static(self.has_body_force):  # at t^(n+1), as the positions
+            f = self.body.value(self.p.pos[i], self.time.get() + self.dt_step[None])
+            a += f
+            body_power = self.p.mass[i] * self.p.vel[i].dot(f)
         self.p.acc[i] = a
         out = self.ParticleSums(power=self.p.mass[i] * self.p.vel[i].dot(acc.visc), wall_energy=0.0,
-                                wall_viscous_power=0.0)
+                                wall_viscous_power=0.0, body_power=body_power)
         if ti.static(self.has_repulsion):
             out.wall_energy = self.p.mass[i] * acc.phi
         if ti.static(self.moving_walls):
@@ -388,6 +410,11 @@ class Solver:
                 self.running["wall_work"].add(dt * self.wall_viscous_power[None])
             else:
                 self.dissipated.add(dt * self.power[None])
+            if ti.static(self.has_body_force):
+                self.running["body_work"].add(dt * self.body_power[None])
+        if ti.static(self.has_relaxation):
+            self.running["relaxed"].add(self.relaxation.energy[None])
+            self.relaxation.energy[None] = 0.0
 
     @ti.func
     def _shift(self):
@@ -395,13 +422,29 @@ class Solver:
             moved = ti.cast(self.dt_step[None] > 0.0, self.p.dtype)  # a step with dt = 0 shifts nothing
             self.shifting.apply(self.extremes[ti.static(_X["max_speed"])] * moved)
 
+    @ti.func
+    def _relax_midpoint(self):
+        if ti.static(self.has_relaxation):
+            self.relaxation.velocity(self.time.get() + 0.5 * self.dt_step[None])
+            self.relaxation.density(False)
+
+    @ti.func
+    def _relax_density(self):
+        if ti.static(self.has_relaxation):
+            self.relaxation.density(True)
+
+    @ti.func
+    def _relax_velocity(self):
+        if ti.static(self.has_relaxation):
+            self.relaxation.velocity(self.time.get() + self.dt_step[None])
+
     def _phases(self):
         """The step as (part, func): each func's loops are top-level loops of the one step kernel."""
-        steps = (("integrate", self._begin), ("integrate", self._half_drift),
+        steps = (("integrate", self._begin), ("integrate", self._half_drift), ("integrate", self._relax_midpoint),
                  ("density", self._density_pass),  # at x^(n+1/2), v^(n+1/2), on the cell lists of x^n
-                 ("integrate", self._drift), ("neighbours", self._sort),
+                 ("integrate", self._drift), ("integrate", self._relax_density), ("neighbours", self._sort),
                  ("forces", self._forces),  # at x^(n+1), rho^(n+1)
-                 ("integrate", self._end_kick), ("integrate", self._finish))
+                 ("integrate", self._end_kick), ("integrate", self._relax_velocity), ("integrate", self._finish))
         if self.shifting is not None:
             steps += (("shifting", self._shift), ("neighbours", self._sort))
         return steps
@@ -603,12 +646,12 @@ class Solver:
         self._row_state = self._state_from(values, counts)
         dissipated = 0.0 - got["dissipated"]  # the energy dissipated (>= 0): the running sum integrates the power
         budget = got["kinetic"] + got["potential"] + got["internal"] + got["wall_energy"] + dissipated - \
-            got["diffused"] - got["wall_work"]
+            got["diffused"] - got["wall_work"] - got["body_work"] - got["relaxed"]
         clock = self.row_clock
         return {"t": clock.t, "step": clock.steps, "dt": clock.dt, "dt_limit": clock.dt_limit,
                 **{k: got[k] for k in ("kinetic", "potential", "internal", "wall_energy", "dissipation_power")},
                 "dissipated": dissipated, "diffused": got["diffused"],
-                **({"wall_work": got["wall_work"]} if self.moving_walls else {}),  # the work of moving walls
+                **{name: got[name] for name in ("wall_work", "body_work", "relaxed") if name in self.running},
                 "budget": budget, "max_speed": got["max_speed"], "max_density_deviation": got["max_density_deviation"]}
 
     def _state_from(self, row, counts) -> dict:

@@ -4,6 +4,11 @@ claimed continuum limit ``rho a = mu lap(v) + (mu + lambda) grad(div v)`` (mu, l
 The field has non-zero divergence: component d is a plane wave ``v_d = sin(k_d . x + phi_d)`` with wave vectors
 of length sqrt(2) 2 pi on the unit box, so lap(v_d) = -|k_d|^2 v_d and
 ``d_j div(v) = -sum_d k_d[d] k_d[j] sin(k_d . x + phi_d)``.
+
+With a density wave of amplitude A, rho = rho0 (1 + A sin(2 pi x)) and m = rho dx^n (volumes stay dx^n): the
+dynamic form's limit is then (mu lap(v) + ...) / rho_i, the kinematic form's (``form: kinematic``, mu_i =
+rho_i nu) nu lap(v) + ..., whatever rho_i. Kinematic samples take A = 0.1 unless told, as only a varying density
+tells the forms apart.
 """
 import math
 
@@ -44,45 +49,73 @@ def periodic_case(dim: int, nx: int, h_over_dx: float, viscosity: dict, periodic
     return cfg
 
 
-def viscous_acceleration(cfg, pos: np.ndarray, vel: np.ndarray):
-    """a_visc of every particle (rho = rho0, so the pressure force vanishes), with positions and effective
-    viscosities, for particles at ``pos`` moving with ``vel``. Also returns the dissipation power."""
+KINEMATIC_DENSITY_WAVE = 0.1
+
+
+def density_wave(x: np.ndarray, rho0: float, amplitude: float) -> np.ndarray:
+    return rho0 * (1.0 + amplitude * np.sin(2 * math.pi * x[:, 0]))
+
+
+def viscous_acceleration(cfg, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray | None = None):
+    """The acceleration of every particle, with positions and effective viscosities, for particles at ``pos``
+    moving with ``vel`` (rho = rho0 unless given: then the pressure force vanishes). Also returns the dissipation
+    power."""
     init_taichi(cfg)
     scene = build(cfg)
     scene.pos, scene.vel = pos, vel
+    if rho is not None:
+        scene.rho, scene.mass = rho, rho * cfg.dx**cfg.dim
     solver = Solver(cfg, scene)
     return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective, float(solver.power[None])
 
 
-def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb: float = 0.0, seed: int = 1):
-    """Relative rms error of a_visc against the continuum limit, on a (perturbed) periodic lattice."""
+def wave_of(viscosity: dict, amplitude: float | None) -> float:
+    """The density wave a sample runs on: as given, else KINEMATIC_DENSITY_WAVE for the kinematic form, 0 else."""
+    if amplitude is not None:
+        return amplitude
+    return KINEMATIC_DENSITY_WAVE if viscosity.get("form") == "kinematic" else 0.0
+
+
+def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb: float = 0.0, seed: int = 1,
+                   wave: float = 0.0):
+    """Relative rms error of a_visc against the continuum limit, on a (perturbed) periodic lattice, with a density
+    wave of amplitude ``wave``."""
     cfg = periodic_case(dim, nx, h_over_dx, viscosity)
     x = build(cfg).pos
     if perturb:
         x = np.mod(x + perturb * cfg.dx * np.random.default_rng(seed).uniform(-1, 1, x.shape), 1.0)
     v, _, _ = wave_field(x)
-    pos, acc, eff, _ = viscous_acceleration(cfg, x, v)
+    rho = density_wave(x, cfg.fluid.rho0, wave)
+    pos, acc, eff, _ = viscous_acceleration(cfg, x, v, rho)
+    if wave:  # less the pressure force of the density wave: the acceleration at rest
+        acc = acc - viscous_acceleration(cfg, x, 0.0 * v, rho)[1]
     _, lap, grad_div = wave_field(pos)
-    exact = (eff.mu * lap + (eff.mu + eff.lam) * grad_div) / cfg.fluid.rho0
+    rho_i = cfg.fluid.rho0 if eff.kinematic else density_wave(pos, cfg.fluid.rho0, wave)[:, None]
+    exact = (eff.mu * lap + (eff.mu + eff.lam) * grad_div) / rho_i
     return cfg.h, float(np.sqrt(np.mean(np.sum((acc - exact) ** 2, axis=1)) / np.mean(np.sum(exact**2, axis=1))))
 
 
 
 
-def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: float = 0.0):
-    """Rows (model, dim, lattice, nx, h, error, observed order vs the previous row)."""
+def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: float = 0.0,
+                density: float | None = None):
+    """Rows (model, dim, lattice, nx, h, error, observed order vs the previous row); ``density``: the density
+    wave's amplitude (default: ``wave_of``)."""
     rows, prev = [], None
+    viscosity = samples()[name]
+    wave = wave_of(viscosity, density)
+    lattice = (f"perturbed {perturb:g} dx" if perturb else "regular") + (f", rho wave {wave:g}" if wave else "")
     for nx in resolutions:
-        h, err = operator_error(samples()[name], dim, nx, h_over_dx, perturb)
+        h, err = operator_error(viscosity, dim, nx, h_over_dx, perturb, wave=wave)
         order = math.log(prev[1] / err) / math.log(prev[0] / h) if prev else None
-        rows.append((name, dim, f"perturbed {perturb:g} dx" if perturb else "regular", nx, h, err, order))
+        rows.append((name, dim, lattice, nx, h, err, order))
         prev = (h, err)
     return rows
 
 
 def format_table(rows) -> str:
-    lines = [f"{'model':18s} {'dim':>3s} {'lattice':18s} {'nx':>4s} {'h':>9s} {'rel. error':>11s} {'order':>6s}"]
+    lines = [f"{'model':26s} {'dim':>3s} {'lattice':26s} {'nx':>4s} {'h':>9s} {'rel. error':>11s} {'order':>6s}"]
     for name, dim, lattice, nx, h, err, order in rows:
-        lines.append(f"{name:18s} {dim:3d} {lattice:18s} {nx:4d} {h:9.4g} {err:11.3e} "
+        lines.append(f"{name:26s} {dim:3d} {lattice:26s} {nx:4d} {h:9.4g} {err:11.3e} "
                      f"{'' if order is None else f'{order:6.2f}'}")
     return "\n".join(lines)

@@ -79,6 +79,7 @@ def test_bad_case_gives_one_clear_line(tmp_path, text, fragments):
 
 
 TG = (CASES / "taylor_green.yaml").read_text()
+CHANNEL = (CASES / "decelerating_channel.yaml").read_text()
 
 
 @pytest.mark.parametrize("text, fragment", [
@@ -90,6 +91,13 @@ TG = (CASES / "taylor_green.yaml").read_text()
     (set_key(DAM, "probes.pressure", [{"name": "P1", "position": [0.5]}]),
      "probes.pressure: 0.position: expected 2 coordinates (dim = 2), got 1"),
     (set_key(DAM, "probes.height", [{"name": "t", "x": 0.1}]), "probes.height: gauge names must be distinct and not 't'"),
+    (set_key(CHANNEL, "body_force", None), "initial.type: needs body_force (type: decelerating_channel)"),
+    (set_key(set_key(CHANNEL, "body_force", None), "initial.type", "rest"), "relaxation: needs body_force"),
+    (set_key(set_key(set_key(CHANNEL, "body_force", None), "initial.type", "rest"), "relaxation", None),
+     "probes.channel_decay: needs body_force"),
+    (set_key(CHANNEL, "relaxation.interior", ["-X + 0.05", "X - 0.05"]),
+     "relaxation.interior: the buffers between it and the seam are 0.05 wide; expected at least one kernel support"),
+    (set_key(CHANNEL, "body_force.sigma", -3), "body_force.sigma: expected a number > -2"),
 ])
 def test_check_rejects_what_run_would(tmp_path, text, fragment):
     """Preconditions of the probes and of the neighbour grid are checked when the case loads, with the line."""

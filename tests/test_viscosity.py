@@ -14,11 +14,13 @@ from conftest import CASES
 MODELS = samples()  # every viscous term of the registry
 
 CONVERGING = ["morris", "monaghan_gingold", "mg+bulk"]
+KINEMATIC = [name for name in MODELS if name.endswith("/kinematic")]  # on a density wave of 10 % (verify.py)
 
 
-@pytest.mark.parametrize("name", CONVERGING)
+@pytest.mark.parametrize("name", CONVERGING + KINEMATIC)
 def test_continuum_limit_2d_second_order(name):
-    # regular periodic lattice, h = 4 dx; measured orders 1.9-2.0 (nx 32 -> 64 -> 128), errors 2-5 % at nx = 64
+    # regular periodic lattice, h = 4 dx; measured orders 1.9-2.0 (nx 32 -> 64 -> 128), errors 2-5 % at nx = 64;
+    # the kinematic forms against nu lap(v) + (nu + lambda') grad(div v) on the density wave: the same errors
     (_, _, _, _, _, coarse, _), (_, _, _, _, _, fine, order) = convergence(name, 2, [32, 64], 4.0)
     assert fine < 0.06 and order > 1.7
 
@@ -53,7 +55,7 @@ def test_momentum_conservation_on_random_particles(name):
     assert np.abs((m * acc).sum(axis=0)).max() < 1e-12 * scale
     torque = m * (pos[:, 0] * acc[:, 1] - pos[:, 1] * acc[:, 0]).sum()
     torque_scale = m * (np.linalg.norm(pos, axis=1) * np.linalg.norm(acc, axis=1)).sum()
-    if name == "morris":
+    if name.startswith("morris"):
         assert abs(torque) > 1e-3 * torque_scale  # non-central pair forces
     else:
         assert abs(torque) < 1e-12 * torque_scale

@@ -80,9 +80,17 @@ CHECKS += [
 ] + [Check(f"wall_impact {sensor[-2:]} {source}", "dam_break_wall_impact", f"{sensor[-2:]}_mean_deviation_{source}",
            0.05, IMPACT + ["params.H_over_dx=25"], IMPACT + ["params.H_over_dx=100"], resolution="H_over_dx")
      for sensor in BUCHNER for source in BUCHNER[sensor]]
-NOT_YET = {
-    "decelerating_channel": "not built: needs inflow/outflow or splitting-merging (Sun et al. 2019), see the note",
-}
+CHANNEL = ["output.frame_interval=null", "output.snapshot_interval=null"]
+CHECKS += [Check(f"decelerating_channel sigma={sigma}", "decelerating_channel", "decay_rate_relative_error", 0.03,
+                 CHANNEL + [f"params.sigma={sigma}"], CHANNEL + [f"params.sigma={sigma}", "params.ny=80"],
+                 resolution="ny") for sigma in (0, 1, 4)]
+# the bulk viscosity as the pressure shows it: lambda' / nu of MG + bulk (the flow's 4), and of MG alone (its 1)
+CHECKS += [Check("decelerating_channel p MG+bulk", "decelerating_channel", "second_viscosity_ratio", 1.0,
+                 CHANNEL + ["params.sigma=4"], CHANNEL + ["params.sigma=4", "params.ny=80"], target=4.0,
+                 resolution="ny"),
+           Check("decelerating_channel p MG", "decelerating_channel", "second_viscosity_ratio", 1.0,
+                 CHANNEL + ["params.sigma=4", "viscosity.bulk=null"],
+                 CHANNEL + ["params.sigma=4", "viscosity.bulk=null", "params.ny=80"], target=1.0, resolution="ny")]
 
 
 _RUNS = {}  # (case, overrides) -> the run: rows that read one run share it
@@ -129,6 +137,11 @@ def plot_row(row, report: Path) -> Path | None:
             ax.plot(sa["t"], sa[key], "o", mfc="none", ms=3, label=f"taichi-sph {label}")
             ax.plot(sa["t"], sa[f"{key}_exact"], "k-", lw=1)
         ax.set_xlabel("t (s)"), ax.set_ylabel("semi-axis (m)")
+    elif case == "decelerating_channel":
+        ch = read_csv(folder / "channel_decay.csv")
+        ax.semilogy(ch["t"], ch["kinetic"] / ch["kinetic"][0], label="taichi-sph, |x| < x0 - B")
+        ax.semilogy(ch["t"], ch["kinetic_exact"] / ch["kinetic"][0], "k--", label="exact u at the same particles")
+        ax.set_xlabel("t (s)"), ax.set_ylabel("E_kin / E_kin(0)")
     elif case == "acoustic_decay":
         d = read_csv(folder / "diagnostics.csv")
         energy = d["kinetic"] + d["internal"]
@@ -157,7 +170,7 @@ def main():
     report = Path(args.report)
     report.mkdir(parents=True, exist_ok=True)
     rows = []
-    header = f"{'check':26s} {'model':18s} {'resolution':28s} {'metric':22s} {'value':>9s} {'reference':>12s} " \
+    header = f"{'check':30s} {'model':18s} {'resolution':28s} {'metric':26s} {'value':>9s} {'reference':>12s} " \
              f"{'pass':>5s} {'wall s':>7s}"
     print(header)
     for check in CHECKS:
@@ -167,11 +180,9 @@ def main():
         row["plot"] = plot_row(row, report)
         rows.append(row)
         m = row["metrics"]
-        print(f"{check.name:26s} {m['viscous_model']:18s} {row['resolution']:28s} {check.metric:22s} "
+        print(f"{check.name:30s} {m['viscous_model']:18s} {row['resolution']:28s} {check.metric:26s} "
               f"{row['value']:9.4g} {f'{check.target:g} +- {check.bar:g}':>12s} {'yes' if row['ok'] else 'NO':>5s} "
               f"{m['wall_s']:7.1f}", flush=True)
-    for name, why in NOT_YET.items():
-        print(f"{name:26s} {why}")
     write_index(report, rows, args.full)
     (report / "results.json").write_text(json.dumps(
         [{"check": r["check"].name, "metric": r["check"].metric, "value": r["value"], "target": r["check"].target,
@@ -187,8 +198,6 @@ def write_index(report: Path, rows, full: bool) -> None:
         c, m = r["check"], r["metrics"]
         lines.append(f"| {c.name} | {m['viscous_model']} | {r['resolution']} | {c.metric} | {r['value']:.4g} | "
                      f"{c.target:g} +- {c.bar:g} | {'yes' if r['ok'] else 'no'} | {m['wall_s']:.1f} |")
-    for name, why in NOT_YET.items():
-        lines.append(f"| {name} | | | | | | {why} | |")
     for r in rows:
         lines += ["", f"## {r['check'].name}", ""]
         if r["plot"] is not None:

@@ -10,7 +10,8 @@ import operator
 from .schema import ConfigError
 _BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
            ast.Div: operator.truediv, ast.Pow: operator.pow}
-_FUNCS = {"sqrt": math.sqrt, "sin": math.sin, "cos": math.cos, "exp": math.exp, "tanh": math.tanh}
+_FUNCS = {"sqrt": math.sqrt, "sin": math.sin, "cos": math.cos, "exp": math.exp, "tanh": math.tanh,
+          "ceil": lambda x: float(math.ceil(x)), "floor": lambda x: float(math.floor(x))}
 
 
 def evaluate(expr: str, names: dict[str, float], path: str) -> float:

@@ -67,9 +67,29 @@ class DomainConfig:
 
 @dataclass
 class InitialConfig:
-    type: A[Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave", "elliptical_drop"],
-            "named initial field"] = "rest"
+    type: A[Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave", "elliptical_drop",
+                    "decelerating_channel"],
+            "named initial field (decelerating_channel: body_force's exact flow at t = 0)"] = "rest"
     U: A[float, "amplitude of the analytic field (m/s; 1/s for extensional)"] = 1.0
+
+
+@dataclass
+class BodyForceConfig:
+    """A body force that is a field of position and time, with the exact flow it drives."""
+    type: A[Literal["decelerating_channel"], "named field: the seed's compression-expansion flow "
+            "u = U0 cosh(b x) / cosh(b x0) sin(pi y / L) exp(-nu alpha^2 (pi / L)^2 t), v = 0, "
+            "rho = rho0 cosh(b x0) / cosh(b x)"]
+    U0: A[float, "velocity amplitude at x = x0 (m/s)"]
+    L: A[float, "half the period in y (m): u = 0 at y = 0 and L"]
+    x0: A[float, "where rho = rho0 (m); b x0 <= 0.5 keeps the x-spacing within ~13 %"]
+    nu: A[float, "the flow's kinematic shear viscosity (m^2/s)"]
+    sigma: A[float, "the flow's lambda' / nu (second over shear viscosity): alpha^2 = (sigma + 2) / (sigma + 3)"]
+
+
+@dataclass
+class RelaxationConfig:
+    interior: A[list[float], "[x_lo, x_hi] (m): every step, fluid particles outside it take body_force's exact "
+                "u, v and rho (buffer zones; at least one kernel support wide up to the periodic seam)"]
 
 
 @dataclass
@@ -149,6 +169,11 @@ class ChannelProbe:
 
 
 @dataclass
+class ChannelDecayProbe:
+    interior: A[list[float], "[x_lo, x_hi] (m) measured: the kinetic energy and the velocity error there"]
+
+
+@dataclass
 class PressureGauge:
     name: A[str, "its column in pressure.csv"]
     position: A[list[float], "the point (m); a wall gauge sits half a dx to one h off the wall surface"]
@@ -173,6 +198,8 @@ class ProbesConfig:
     channel: A[Optional[ChannelProbe], "profile against the Poiseuille/Couette series (channel.csv)"] = None
     taylor_green: A[bool, "velocity errors and decay rate against the exact vortex (taylor_green.csv)"] = False
     elliptical_drop: A[bool, "semi-axes against the Monaghan 1994 ODE (semi_axes.csv)"] = False
+    channel_decay: A[Optional[ChannelDecayProbe], "decelerating channel: interior kinetic energy and velocity "
+                     "error against body_force's exact flow (channel_decay.csv), the fitted decay rate"] = None
     standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (Morris: 2 nu k^2; geometry.fluid.0.wave)"] = False
     pressure: A[list[PressureGauge], "point pressure gauges: Shepard sums over fluid particles, NaN where dry "
                 "(pressure.csv)"] = field(default_factory=list)
@@ -200,6 +227,8 @@ class CaseConfig:
                          "p_a/rho_a^2 + p_b/rho_b^2, or (p_a + p_b)/(rho_a rho_b): the energy-conserving pair"] \
         = "symmetric"
     gravity: A[Optional[list[float]], "body force per unit mass (m/s^2); null for none"] = None
+    body_force: A[Optional[BodyForceConfig], "a body force field of position and time (beside gravity)"] = None
+    relaxation: A[Optional[RelaxationConfig], "buffer zones held at body_force's exact flow"] = None
     domain: DomainConfig = field(default_factory=DomainConfig)
     initial: InitialConfig = field(default_factory=InitialConfig)
     walls: WallsConfig = field(default_factory=WallsConfig)

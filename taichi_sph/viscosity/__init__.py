@@ -5,6 +5,7 @@ that completes a model (``viscosity.bulk``). The contract of a module is in ``ba
 from . import artificial, bulk, monaghan_gingold, morris, none
 from .base import Context, Effective, Term  # noqa: F401 (the contract)
 
+KINEMATIC = "kinematic"  # physical.FORMS: the form with nu constant
 REGISTRY = {"none": none, "artificial": artificial, "morris": morris, "monaghan_gingold": monaghan_gingold}
 ADDONS = {"bulk": bulk}
 
@@ -39,10 +40,18 @@ def terms(cfg, particles) -> tuple:
 
 
 def samples() -> dict:
-    """verify's cases: every model with a term, and each addon with the model it completes, by name."""
-    out = {name: {"model": name, **module.SAMPLE} for name, module in REGISTRY.items() if module.SAMPLE is not None}
+    """verify's cases: every model with a term, its kinematic form where it has one (``name/kinematic``), and each
+    addon with the model it completes (in each of its forms), by name."""
+    out = {}
+    for name, module in REGISTRY.items():
+        if module.SAMPLE is not None:
+            out[name] = {"model": name, **module.SAMPLE}
+            if "form" in getattr(module.Params, "__dataclass_fields__", {}):
+                out[f"{name}/{KINEMATIC}"] = {**out[name], "form": KINEMATIC}
     for key, addon in ADDONS.items():
-        out[addon.LABEL] = {**out[addon.COMPLETES], key: dict(addon.SAMPLE)}
+        for suffix in ("", f"/{KINEMATIC}"):
+            if addon.COMPLETES + suffix in out:
+                out[addon.LABEL + suffix] = {**out[addon.COMPLETES + suffix], key: dict(addon.SAMPLE)}
     return out
 
 

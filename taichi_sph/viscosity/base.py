@@ -38,13 +38,16 @@ class Effective:
     ``irrotational_share``: the term's dissipation of an incompressible irrotational flow (a free-surface wave),
     over the Newtonian 2 mu int D:D = 2 mu int |grad v|^2: 1 for a Newtonian stress; Morris's mu lap(v) dissipates
     mu int |grad v|^2, half of it (its pair sum is -mu sum V |v_ab|^2 F; the extensional patch measures
-    0.484 -> 1/2), so its waves decay at half the Newtonian rate."""
+    0.484 -> 1/2), so its waves decay at half the Newtonian rate.
+    ``kinematic``: nu and lambda / rho are constant (mu_a = rho_a nu at each particle: ``rho_a a_a = rho_a nu
+    lap(v) + ...``) rather than mu and lambda; mu and lambda above are then their values at rho0."""
     nu: float
     mu: float
     lam: float
     kappa: float
     diffusivity: float
     irrotational_share: float = 1.0
+    kinematic: bool = False
 
     @classmethod
     def from_nu(cls, nu: float, lam_over_mu: float, ctx: Context) -> "Effective":

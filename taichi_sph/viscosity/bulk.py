@@ -11,6 +11,7 @@ when kappa >= 0 (uniform expansion v = c x gives P = -kappa (div v)^2 |Omega|). 
 the fluid particle it faces: s_w = s_i completes the kernel support, so a uniform s gives no force next to a
 wall, and the wall imposes a zero normal gradient of div v (the condition of a standing wave's antinode at a wall;
 tested on an acoustic wave between walls, free-slip and no-slip). It applies at every wall, free-slip too.
+With the model's form: kinematic (``physical.py``) lambda / rho_i -> lambda' = lambda / rho0, constant.
 """
 from dataclasses import dataclass, field
 from typing import Annotated as A
@@ -19,6 +20,7 @@ from typing import Optional
 import taichi as ti
 
 from .base import Row, Term
+from .physical import over_rho
 
 COMPLETES = "monaghan_gingold"  # the model it completes: viscosity: {model: monaghan_gingold, bulk: {...}}
 LABEL = "mg+bulk"
@@ -47,14 +49,16 @@ class Model(Term):
     at_every_wall = True  # the divergence's wall condition holds whatever the slip
 
     def __init__(self, params: Params, effective, ctx, particles):
-        self.lambda_sph = effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu
+        self.kinematic = effective.kinematic
+        self.lambda_sph = over_rho(effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu, self.kinematic, ctx.rho0)
         self.p = particles
         self.s = ti.field(particles.dtype, particles.n)  # s_i of the density pass
 
     @ti.func
     def _pair(self, i, j, dr, f, s_j):
         volume_j = self.p.mass[j] / self.p.rho[j]
-        return self.lambda_sph / self.p.rho[i] * volume_j * (self.s[i] + s_j) * f * dr
+        rho_i = 1.0 if ti.static(self.kinematic) else self.p.rho[i]  # lambda_sph: lambda', or lambda
+        return self.lambda_sph / rho_i * volume_j * (self.s[i] + s_j) * f * dr
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):

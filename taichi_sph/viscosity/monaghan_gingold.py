@@ -3,8 +3,9 @@
     a_a = K (mu / rho_a) sum_b V_b (v_ab . r_ab) / r_ab^2 grad_a W_ab,   K = 2 (n + 2)
 
 Continuum limit rho a = mu lap(v) + 2 mu grad(div v): second viscosity lambda = mu (bulk kappa = mu + 2 mu / n).
-Central pair forces: linear and angular momentum conserved exactly. (The seed slide's extra factor 2 and minus
-sign are typos: the constant K above is the one the continuum-limit test proves.)
+Central pair forces: linear and angular momentum conserved exactly. form: kinematic (``physical.py``):
+mu / rho_a -> nu. (The seed slide's extra factor 2 and minus sign are typos: the constant K above is the one the
+continuum-limit test proves.)
 """
 import taichi as ti
 
@@ -12,7 +13,7 @@ from .base import Row, Term
 from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
 from .physical import check_shear as check
-from .physical import shear_effective
+from .physical import over_rho, shear_effective
 
 ROW = Row("`nu` or `mu`, optional `bulk`", "Monaghan-Gingold 1983 with K = 2 (n + 2): "
           "`mu lap(v) + 2 mu grad(div v)`; K is the continuum value, and at h = 2 dx the lattice sum misses the "
@@ -29,11 +30,13 @@ def effective(params: Params, ctx):
 @ti.data_oriented
 class Model(Term):
     def __init__(self, params: Params, ctx, particles):
-        self.k_mu = 2.0 * (ctx.dim + 2) * params.kinematic(ctx.rho0) * ctx.rho0
+        self.kinematic = params.form == "kinematic"
+        self.k_mu = 2.0 * (ctx.dim + 2) * over_rho(params.kinematic(ctx.rho0) * ctx.rho0, self.kinematic, ctx.rho0)
         self.r2_min = 1e-12 * ctx.h**2  # coincident particles (tensile pairing in lone droplets): no 0/0
         self.p = particles
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
         volume_j = self.p.mass[j] / self.p.rho[j]
-        return -self.k_mu / self.p.rho[i] * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * f * dr
+        rho_i = 1.0 if ti.static(self.kinematic) else self.p.rho[i]  # k_mu: K nu, or K mu
+        return -self.k_mu / rho_i * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * f * dr

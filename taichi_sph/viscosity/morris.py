@@ -14,7 +14,7 @@ from .base import Row, Term
 from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
 from .physical import check_shear as check
-from .physical import shear_effective
+from .physical import over_rho, shear_effective
 
 ROW = Row("`nu` or `mu`", "Morris et al. 1997: `mu lap(v)`, the incompressible viscous term", "behaves as -mu",
           "linear momentum only")
@@ -30,9 +30,11 @@ def effective(params: Params, ctx):
 @ti.data_oriented
 class Model(Term):
     def __init__(self, params: Params, ctx, particles):
-        self.two_mu = 2.0 * params.kinematic(ctx.rho0) * ctx.rho0
+        self.kinematic = params.form == "kinematic"
+        self.two_mu = 2.0 * over_rho(params.kinematic(ctx.rho0) * ctx.rho0, self.kinematic, ctx.rho0)
         self.p = particles
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
-        return -self.two_mu * self.p.mass[j] / (self.p.rho[i] * self.p.rho[j]) * f * vij
+        rho_i = 1.0 if ti.static(self.kinematic) else self.p.rho[i]  # two_mu: 2 nu, or 2 mu
+        return -self.two_mu * self.p.mass[j] / (rho_i * self.p.rho[j]) * f * vij

@@ -1,0 +1,44 @@
+"""Relaxation (buffer) zones: every step, fluid particles with x outside ``relaxation.interior`` take the exact
+velocity and density of the case's body force (``body_force.ChannelForce``), so that the seam of a periodic x axis,
+where the exact fields meet with opposite x-derivatives, never reaches the interior. The particle count stays
+fixed. The energy the resets put in (kinetic, and internal through the state equation) is summed for the budget."""
+import taichi as ti
+
+from .particles import FLUID
+
+
+@ti.data_oriented
+class Relaxation:
+    def __init__(self, interior, flow, particles, eos, real):
+        self.lo, self.hi = map(float, interior)
+        self.flow, self.p, self.eos, self.real = flow, particles, eos, real
+        self.energy = ti.field(real, ())  # the energy put in by the resets of this step
+
+    @ti.func
+    def _outside(self, i):
+        x = self.p.pos[i][0]
+        return self.p.kind[i] == FLUID and (x < self.lo or x > self.hi)
+
+    @ti.func
+    def velocity(self, t):
+        """v = the exact v(x, t) in the buffers; sums the kinetic energy it puts in."""
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
+            if self._outside(i):
+                old, new = self.p.vel[i], self.flow.velocity(self.p.pos[i], t)
+                self.p.vel[i] = new
+                self.energy[None] += ti.cast(0.5 * self.p.mass[i] * (new.norm_sqr() - old.norm_sqr()), self.real)
+
+    @ti.func
+    def density(self, stored: ti.template()):
+        """rho = the exact rho(x) in the buffers; sums the internal energy it puts in where rho is a stored
+        state (``stored``), not a midpoint prediction."""
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
+            if self._outside(i):
+                old, new = self.p.rho[i], self.flow.density(self.p.pos[i])
+                self.p.rho[i] = new
+                if ti.static(stored):
+                    m = ti.cast(self.p.mass[i], self.real)
+                    self.energy[None] += m * (self.eos.internal_energy(ti.cast(new, self.real)) -
+                                              self.eos.internal_energy(ti.cast(old, self.real)))
