@@ -6,7 +6,7 @@
 
 with the renormalised gradient <grad rho>_i^L = L_i^-1 sum_j (rho_j - rho_i) grad_i W_ij V_j,
 L_i = sum_j r_ji (x) grad_i W_ij V_j, computed during the force pass of the previous step (at the positions the
-next step starts from) and by ``renormalised_gradient`` at start-up. With grad_i W_ij = -r_ij F the pair term is
+next step starts from; at start-up by a step with dt = 0). With grad_i W_ij = -r_ij F the pair term is
 psi_ij . grad_i W_ij = [2 (rho_j - rho_i) + (<grad rho>_i^L + <grad rho>_j^L) . r_ij] F(r). Fluid pairs only.
 """
 import taichi as ti
@@ -22,7 +22,6 @@ class DensityDiffusion:
         self.p, self.grid, self.kernel = particles, grid, kernel
         dim, dtype = particles.dim, particles.dtype
         self.grad_rho = ti.Vector.field(dim, dtype, particles.n) if self.renormalised else None
-        self.Sums = ti.types.struct(L=ti.types.matrix(dim, dim, dtype), g=ti.types.vector(dim, dtype))
 
     def accumulator(self) -> dict:
         """Members of the continuity pass's accumulator: D (the pair sum) and m = sum_j r_ij F V_j (Antuono: the
@@ -47,24 +46,11 @@ class DensityDiffusion:
         return self.coef * d
 
     @ti.func
-    def gradient_terms(self, i, j, dr, r, acc: ti.template()):
-        """Accumulate L_i (acc.L) and the unrenormalised gradient (acc.g) over fluid neighbours."""
-        if self.p.kind[j] == FLUID:
-            self.gradient_pair(i, j, dr, self.kernel.F(r) * self.p.mass[j] / self.p.rho[j], acc)
-
-    @ti.func
     def gradient_pair(self, i, j, dr, vf, acc: ti.template()):
-        """The terms of fluid neighbour j; vf = F(r_ij) V_j."""
+        """The terms of L_i (acc.L) and of the unrenormalised gradient (acc.g) of fluid neighbour j; vf = F(r_ij) V_j,
+        acc.rho_i = rho_i."""
         acc.L += dr.outer_product(dr) * vf
-        acc.g -= (self.p.rho[j] - self.p.rho[i]) * dr * vf
-
-    @ti.func
-    def renormalised_gradient(self):
-        for i in self.p.pos:
-            if self.p.kind[i] == FLUID:
-                acc = self.Sums(L=ti.Matrix.zero(self.p.dtype, self.p.dim, self.p.dim), g=self.p.pos[i] * 0.0)
-                self.grid.for_each_neighbor(i, self.p.pos, self.gradient_terms, acc)
-                self.store_gradient(i, acc)
+        acc.g -= (self.p.rho[j] - acc.rho_i) * dr * vf
 
     @ti.func
     def store_gradient(self, i, acc: ti.template()):

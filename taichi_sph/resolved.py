@@ -13,8 +13,8 @@ from .viscosity import REGISTRY
 from .viscosity import effective as effective_viscosity
 from .viscosity.base import Effective
 
-FEATURES = ("gravity", "body_force", "relaxation", "walls", "moving_walls", "wall_friction", "wall_repulsion", "density_diffusion", "shifting",
-            "viscosity", "conjugate_pressure", "fixed_dt")  # what the solver compiles in (ti.static), by name
+FEATURES = ("gravity", "body_force", "relaxation", "walls", "moving_walls", "wall_friction", "wall_repulsion",
+            "density_diffusion", "shifting", "viscosity", "conjugate_pressure", "fixed_dt")  # what the solver compiles in (ti.static), by name
 
 
 @dataclass(frozen=True)

@@ -169,12 +169,13 @@ class Solver:
             extra.update(self.shifting.accumulator())
         if self.moving_walls:
             extra.update(wall_viscous_power=dtype)
-        # v_i, rho_i: read once per particle; read per pair (LLVM vectorises the continuity pair loop) they were
-        # 8-lane gathers, and the density pass took 12.0 instead of 10.2 ms at 1e5 particles
+        # v_i, rho_i (here and in Force): read once per particle, not per pair (LLVM vectorises the pair loops, and
+        # reads per pair become gathers)
         self.Continuity = ti.types.struct(s=dtype, v_i=ti.types.vector(cfg.dim, dtype), rho_i=dtype,
                                           **(self.diffusion.accumulator() if self.has_diffusion else {}))
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
-                                     p_i=dtype, inv_rho_i=dtype, **extra)
+                                     p_i=dtype, inv_rho_i=dtype, rho_i=dtype, v_i=ti.types.vector(cfg.dim, dtype),
+                                     **extra)
         self.ParticleSums = ti.types.struct(power=real, wall_energy=real, wall_viscous_power=real, body_power=real)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         # fields read after a sort before they are recomputed: drho (the next step's density prediction), the
@@ -235,13 +236,13 @@ class Solver:
         acc.a -= self.p.mass[j] * pair * grad
         if ti.static(self.has_viscosity):
             if self.p.kind[j] == FLUID:
-                vij = self.p.vel[i] - self.p.vel[j]
+                vij = acc.v_i - self.p.vel[j]
                 for k in ti.static(range(len(self.viscous))):
                     acc.visc += self.viscous[k].pair(i, j, dr, r, f, vij)
             else:
                 a_wall = dr * 0.0
                 if ti.static(self.wall_friction):
-                    vij = self.p.vel[i] - self.walls.viscous_velocity(j)
+                    vij = acc.v_i - self.walls.viscous_velocity(j)
                     for k in ti.static(range(len(self.viscous))):
                         a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
                 else:  # free-slip walls: the terms whose wall pair does not depend on the slip
@@ -303,7 +304,8 @@ class Solver:
         """acc_i; returns its viscous power m_i v_i . a_visc_i and wall-repulsion energy m_i phi_i, by name."""
         rho_i = self.p.rho[i]
         zero = self.p.pos[i] * 0.0
-        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), inv_rho_i=1.0 / rho_i)  # L, g, phi: 0
+        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), inv_rho_i=1.0 / rho_i, rho_i=rho_i,
+                         v_i=self.p.vel[i])  # L, g, phi: 0
         self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
         if ti.static(self.fused_gradient):
             self.diffusion.store_gradient(i, acc)
