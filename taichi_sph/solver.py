@@ -50,7 +50,7 @@ from .resolved import resolve
 from .viscosity import terms as viscous_terms
 from .running import Running
 from .saved import SavedState
-from .walls import AdamiWalls, WallCrossing, WallNormals, WallRepulsion
+from .walls import AdamiWalls, WallCrossing, WallRepulsion
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
@@ -98,11 +98,8 @@ class Solver:
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None
         self.body = ChannelForce(exact_flow(cfg)) if physics.has("body_force") else None
-        slip = cfg.walls.slip if physics.has("viscosity") else None  # the viscous terms' wall condition
-        normals = WallNormals(physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid],
-                              physics.support) if slip == "free_slip" else None
-        self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity, slip, normals) \
-            if physics.has("walls") else None
+        self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
+                                physics.has("wall_friction")) if physics.has("walls") else None
         self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx,
                                        ti.f64 if backend.has_f64() else ti.f32) \
             if physics.has("wall_repulsion") else None
@@ -123,6 +120,7 @@ class Solver:
         self.check_crossing = self.crossing is not None
         self.has_repulsion = self.repulsion is not None
         self.has_viscosity = len(self.viscous) > 0
+        self.wall_friction = self.walls is not None and self.walls.no_slip
         self.has_walls = self.walls is not None
         self.has_shifting = self.shifting is not None
 
@@ -241,11 +239,16 @@ class Solver:
                 vij = acc.v_i - self.p.vel[j]
                 for k in ti.static(range(len(self.viscous))):
                     acc.visc += self.viscous[k].pair(i, j, dr, r, f, vij)
-            elif ti.static(self.has_walls):  # the wall's dummy velocity: no-slip or free-slip (walls.py)
+            else:
                 a_wall = dr * 0.0
-                vij = acc.v_i - self.walls.viscous_velocity(j)
-                for k in ti.static(range(len(self.viscous))):
-                    a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
+                if ti.static(self.wall_friction):
+                    vij = acc.v_i - self.walls.viscous_velocity(j)
+                    for k in ti.static(range(len(self.viscous))):
+                        a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
+                else:  # free-slip walls: the terms whose wall pair does not depend on the slip
+                    for k in ti.static(range(len(self.viscous))):
+                        if ti.static(self.viscous[k].at_every_wall):
+                            a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, dr * 0.0)
                 acc.visc += a_wall
                 if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
                     acc.wall_viscous_power += a_wall.dot(self.p.vel[j])

@@ -42,9 +42,7 @@ def test_scene_pays_only_for_its_features():
                                                  "walls.slip=free_slip"])
     _, solver = make_solver(cfg)
     assert solver.diffusion.grad_rho is None  # no renormalised gradient for Molteni-Colagrossi
-    assert solver.walls.v_dummy is not None  # the viscous terms see a free-slip wall's dummy velocity
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "viscosity.model=none"])
-    assert make_solver(cfg)[1].walls.v_dummy is None  # an inviscid case keeps none
+    assert solver.walls.v_dummy is None  # a free-slip wall keeps no dummy velocity
 
 
 def test_energy_budget_closes_at_the_integrator_order(tmp_path):

@@ -79,10 +79,12 @@ class Term:
 
     ``pair(i, j, r_ij, |r_ij|, f, v_ij)``: the viscous acceleration of fluid particle i due to fluid particle j,
     with f = F(|r_ij|) of the smoothing kernel (grad_i W_ij = -r_ij f, computed once per pair).
-    ``wall_pair``: the same due to wall particle j, v_ij = v_i - the wall's dummy velocity (no-slip or free-slip,
-    ``walls.py``; default: ``pair``).
+    ``wall_pair``: the same due to wall particle j, v_ij = v_i - the wall's no-slip velocity (default: ``pair``);
+    at no-slip walls only, unless ``at_every_wall`` (a term whose wall pair does not depend on the slip).
     ``continuity(i, s_i)``: sees s_i = rhodot_i / rho_i of the density pass of the same step (default: nothing).
     """
+    at_every_wall = False
+
     @ti.func
     def wall_pair(self, i, j, dr, r, f, vij):
         return self.pair(i, j, dr, r, f, vij)

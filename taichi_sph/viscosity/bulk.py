@@ -46,6 +46,8 @@ def check(params: Params, path: str) -> None:
 
 @ti.data_oriented
 class Model(Term):
+    at_every_wall = True  # the divergence's wall condition holds whatever the slip
+
     def __init__(self, params: Params, effective, ctx, particles):
         self.kinematic = effective.kinematic
         self.lambda_sph = over_rho(effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu, self.kinematic, ctx.rho0)
