@@ -42,6 +42,13 @@ def describe(cfg, scene, solver) -> list[str]:
         physics.append(f"periodic axes {[a for a, p in enumerate(resolved.periodic) if p]}")
     if resolved.has("density_diffusion"):
         physics.append(f"delta-SPH {cfg.density_diffusion.type} (delta = {cfg.density_diffusion.delta:g})")
+    if resolved.has("body_force"):
+        bf = cfg.body_force
+        physics.append(f"body force {bf.type} (U0 = {bf.U0:g}, L = {bf.L:g}, x0 = {bf.x0:.4g}, nu = {bf.nu:g}, "
+                       f"sigma = {bf.sigma:g})")
+    if resolved.has("relaxation"):
+        lo, hi = cfg.relaxation.interior
+        physics.append(f"buffer zones at the exact flow outside {lo:.4g} <= x <= {hi:.4g}")
     lines.append("physics: " + (", ".join(physics) if physics else "none beyond pressure"))
     lines.append(viscosity_line(cfg, resolved.effective))
     clock = solver.clock()
@@ -54,7 +61,8 @@ def viscosity_line(cfg, eff) -> str:
     if eff is None:
         return f"viscosity: {cfg.viscosity.model} (inviscid)"
     name = " + ".join([cfg.viscosity.model] + [f"{key} term" for key in addons_of(cfg)])
-    text = (f"viscosity: {name}: shear nu = {eff.nu:.4g} m^2/s (mu = {eff.mu:.4g} Pa s), "
+    form = " (kinematic: nu, lambda / rho constant)" if eff.kinematic else ""
+    text = (f"viscosity: {name}{form}: shear nu = {eff.nu:.4g} m^2/s (mu = {eff.mu:.4g} Pa s), "
             f"second viscosity lambda = {eff.lam:.4g} Pa s, bulk kappa = {eff.kappa:.4g} Pa s")
     re = reynolds(cfg, eff)
     if re is not None:
