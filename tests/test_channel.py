@@ -39,6 +39,33 @@ def test_the_kinematic_form_is_the_dynamic_one_times_rho_over_rho0(name):
     assert np.abs(acc["kinematic"] - acc["dynamic"]).max() > 0.05 * scale  # the forms differ by up to 20 %
 
 
+def test_the_device_body_force_is_the_reference_flow(taichi_cpu):
+    """ChannelForce (the device's formulas) against references.DeceleratingChannel at random points and times."""
+    import taichi as ti
+
+    from taichi_sph.body_force import ChannelForce
+    flow = exact_flow(config.load(CHANNEL, ["params.sigma=4"]))
+    device = ChannelForce(flow)
+    rng = np.random.default_rng(3)
+    x = np.stack([rng.uniform(-1.2 * flow.x0, 1.2 * flow.x0, 50), rng.uniform(0.0, 2 * flow.L, 50)], axis=1)
+    t = rng.uniform(0.0, 2.0, 50)
+    out = np.zeros((50, 4))
+
+    @ti.kernel
+    def sample(x: ti.types.ndarray(), t: ti.types.ndarray(), out: ti.types.ndarray()):
+        for k in range(x.shape[0]):
+            p = ti.Vector([x[k, 0], x[k, 1]])
+            f, v = device.value(p, t[k]), device.velocity(p, t[k])
+            out[k, 0], out[k, 1], out[k, 2], out[k, 3] = f[0], f[1], v[0], device.density(p)
+
+    sample(x, t, out)
+    fx, fy = flow.force(x[:, 0], x[:, 1], t)
+    np.testing.assert_allclose(out[:, 0], fx, rtol=1e-10, atol=1e-12 * np.abs(fx).max())
+    np.testing.assert_allclose(out[:, 1], fy, rtol=1e-10, atol=1e-12 * np.abs(fy).max())
+    np.testing.assert_allclose(out[:, 2], flow.velocity(x[:, 0], x[:, 1], t), rtol=1e-10, atol=1e-14)
+    np.testing.assert_allclose(out[:, 3], flow.density(x[:, 0]), rtol=1e-12)
+
+
 def test_the_channel_lattice_spaces_equal_masses_as_one_over_rho():
     cfg = config.load(CHANNEL, ["params.sigma=4"])
     scene, flow = build(cfg), exact_flow(cfg)

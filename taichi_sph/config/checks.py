@@ -82,6 +82,33 @@ def _geometry(cfg: CaseConfig) -> None:
         raise ConfigError("initial.type: 'hydrostatic' needs gravity")
     if kind in ("taylor_green", "extensional", "elliptical_drop") and n != 2:
         raise ConfigError(f"initial.type: {kind!r} is 2-D, the case has dim = {n}")
+    _body_force(cfg)
+
+
+def _body_force(cfg: CaseConfig) -> None:
+    """A body force field is 2-D, with positive scales; its exact flow is what the initial field and the relaxation
+    zones take, so these need it; the zones straddle the seam of a periodic x axis."""
+    bf = cfg.body_force
+    needs = [key for key, used in (("initial.type", cfg.initial.type == "decelerating_channel"),
+                                   ("relaxation", cfg.relaxation is not None)) if used]
+    if bf is None:
+        if needs:
+            raise ConfigError(f"{needs[0]}: needs body_force (type: decelerating_channel): the exact flow it takes")
+        return
+    if cfg.dim != 2:
+        raise ConfigError(f"body_force.type: {bf.type!r} is 2-D, the case has dim = {cfg.dim}")
+    for key in ("U0", "L", "x0", "nu"):
+        _positive(getattr(bf, key), f"body_force.{key}")
+    if not bf.sigma > -2:
+        raise ConfigError(f"body_force.sigma: expected a number > -2 (alpha^2 = (sigma + 2) / (sigma + 3) > 0), "
+                          f"got {bf.sigma}")
+    relax = cfg.relaxation
+    if relax is not None:
+        if len(relax.interior) != 2 or not relax.interior[1] > relax.interior[0]:
+            raise ConfigError(f"relaxation.interior: expected [x_lo, x_hi] with x_hi > x_lo, got {relax.interior}")
+        if cfg.domain.lo is None or not (cfg.domain.periodic or [False])[0]:
+            raise ConfigError("relaxation: the buffer zones straddle the seam of a periodic x axis "
+                              "(domain.periodic: [true, ...])")
 
 
 def _positive(value: float, path: str) -> None:

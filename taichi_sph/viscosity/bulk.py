@@ -57,8 +57,7 @@ class Model(Term):
     @ti.func
     def _pair(self, i, j, dr, f, s_j):
         volume_j = self.p.mass[j] / self.p.rho[j]
-        rho_i = 1.0 if ti.static(self.kinematic) else self.p.rho[i]  # lambda_sph: lambda', or lambda
-        return self.lambda_sph / rho_i * volume_j * (self.s[i] + s_j) * f * dr
+        return self.lambda_sph / self.rho_of(i) * volume_j * (self.s[i] + s_j) * f * dr
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):

@@ -39,5 +39,4 @@ class Model(Term):
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
         volume_j = self.p.mass[j] / self.p.rho[j]
-        rho_i = 1.0 if ti.static(self.kinematic) else self.p.rho[i]  # k_mu: K nu, or K mu
-        return -self.k_mu / rho_i * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * f * dr
+        return -self.k_mu / self.rho_of(i) * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * f * dr

@@ -36,5 +36,4 @@ class Model(Term):
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
-        rho_i = 1.0 if ti.static(self.kinematic) else self.p.rho[i]  # two_mu: 2 nu, or 2 mu
-        return -self.two_mu * self.p.mass[j] / (rho_i * self.p.rho[j]) * f * vij
+        return -self.two_mu * self.p.mass[j] / (self.rho_of(i) * self.p.rho[j]) * f * vij
