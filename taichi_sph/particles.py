@@ -13,7 +13,8 @@ SERIAL_BELOW = 4000
 class Particles:
     """pos, vel, rho, mass, kind (FLUID/WALL) plus the rates acc = dv/dt and drho = drho/dt.
 
-    Pressure is not stored: it follows from rho through the state equation.
+    Pressure is not stored: it follows from rho through the state equation. ``inv_rho`` = 1 / rho is derived: the
+    solver refreshes it before each neighbour pass, whose pair terms read it instead of dividing per pair.
     """
 
     def __init__(self, n: int, dim: int, dtype):
@@ -26,6 +27,7 @@ class Particles:
         self.kind = ti.field(ti.i8, n)
         self.acc = ti.Vector.field(dim, dtype, n)
         self.drho = ti.field(dtype, n)
+        self.inv_rho = ti.field(dtype, n)
         self._moved = tuple(getattr(self, name) for name in STATE)  # the fields every reorder permutes
         self._buffers = tuple(self.like(f) for f in self._moved)
 

@@ -1,13 +1,16 @@
 """Offscreen PNG frames: Taichi GGUI (``ti.ui.Window(show_window=False)``), or Taichi's CPU ``ti.GUI`` where no
 Vulkan driver exists. Particles are coloured by one field over a fixed range (viridis), walls grey. Below the
 particles a strip holds the colour bar, its range at its ends, the field with its unit and the time (text drawn
-with Pillow, which also writes the PNG); the range is stated in ``frames/legend.json`` too. 3-D scenes are drawn
+with Pillow, which also writes the PNG); the range is stated in ``frames/legend.json`` too. The picture is drawn
+and read back on the calling thread; its caption and PNG are written by one writer thread, in order, while the run
+steps on (``flush`` waits for them and raises a writer's error). 3-D scenes are drawn
 through GGUI's 3-D scene (lit spheres, a camera in front of the box looking at its middle, the walls in the front
 half of the box left out so the fluid shows), or, on ti.GUI, in an oblique projection (x to the right, y up, z
 receding at 30 degrees) with the same walls left out.
 """
 import math
 import json
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -79,6 +82,8 @@ class FrameRenderer:
         self._fill_bar(0.5 * self.strip / height)
         self.font_size = max(9, int(0.42 * self.strip))
         self.font = _font(self.font_size)
+        self.writer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="taichi-sph-frames")
+        self.pending = []  # the writer's jobs not yet seen finished
 
     def _camera(self, lo, hi, radius: float) -> None:
         """A camera in front of the box (+z), a little above its middle, at the distance that fits the box."""
@@ -150,15 +155,32 @@ class FrameRenderer:
             self.canvas.circles(self.bar_xy, radius=self.bar_radius_px / self.size[1], per_vertex_color=self.bar_rgb)
 
     def render(self, pos, kind, value: np.ndarray, value_range, path: Path, field: str, unit: str, t: float) -> None:
-        """A PNG of the particles coloured by ``field`` (in ``unit``) at time t, with the bar's range written out."""
+        """A PNG of the particles coloured by ``field`` (in ``unit``) at time t, with the bar's range written out
+        (by the writer thread: ``flush`` before reading it)."""
         self.draw(pos, kind, value, value_range)
         path.parent.mkdir(parents=True, exist_ok=True)
-        image = Image.fromarray(self._pixels())
+        columns = self._columns()
+        self._collect(wait=len(self.pending) >= 2)  # at most two pictures in memory
+        self.pending.append(self.writer.submit(self._write, columns, path, field, unit, tuple(value_range), t))
+
+    def flush(self) -> None:
+        """Wait until every frame is written; raise the first writer error."""
+        self._collect(wait=True)
+
+    def _collect(self, wait: bool) -> None:
+        for job in list(self.pending):
+            if wait or job.done():
+                self.pending.remove(job)
+                job.result()
+
+    def _write(self, columns: np.ndarray, path: Path, field: str, unit: str, value_range, t: float) -> None:
+        rgb = np.clip(columns[:, ::-1, :3], 0.0, 1.0).transpose(1, 0, 2)
+        image = Image.fromarray((rgb * 255.0 + 0.5).astype(np.uint8))
         self._caption(ImageDraw.Draw(image), field, unit, value_range, t)
         image.save(path, compress_level=1)
 
-    def _pixels(self) -> np.ndarray:
-        """The drawn picture as rows of RGB bytes, top row first."""
+    def _columns(self) -> np.ndarray:
+        """The drawn picture as [x, y, rgb(a)] floats in [0, 1], y = 0 at the bottom."""
         if self.backend == "ggui":
             columns = self.window.get_image_buffer_as_numpy()  # [x, y, rgba], y = 0 at the bottom
         else:
@@ -170,8 +192,7 @@ class FrameRenderer:
                             color=(packed[:, 0] << 16) + (packed[:, 1] << 8) + packed[:, 2])
             gui.core.update()
             columns = gui.get_image()
-        rgb = np.clip(columns[:, ::-1, :3], 0.0, 1.0).transpose(1, 0, 2)
-        return (rgb * 255.0 + 0.5).astype(np.uint8)
+        return columns
 
     def _caption(self, draw, field: str, unit: str, value_range, t: float) -> None:
         """One line across the strip: the field and unit, the bar's low and high ends, t."""

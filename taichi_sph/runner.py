@@ -223,6 +223,8 @@ class Run:
             for sig, handler in handlers.items():
                 signal.signal(sig, handler)
             self.diag.close()
+            if self.renderer is not None:
+                self.renderer.flush()
 
     def _diagnose(self, state) -> None:
         solver = self.solver

@@ -169,6 +169,8 @@ class Solver:
             extra.update(self.shifting.accumulator())
         if self.moving_walls:
             extra.update(wall_viscous_power=dtype)
+        if not self.conjugate_pressure:
+            extra.update(p_over_rho2_i=dtype)
         # v_i, rho_i (here and in Force): read once per particle, not per pair (LLVM vectorises the pair loops, and
         # reads per pair become gathers)
         self.Continuity = ti.types.struct(s=dtype, v_i=ti.types.vector(cfg.dim, dtype), rho_i=dtype,
@@ -184,6 +186,8 @@ class Solver:
         self.p.carry((self.p.drho,) + ((self.diffusion.grad_rho,) if self.fused_gradient else ()) +
                      ((self.p.acc,) if self.shifting is not None else ()))
         self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
+        if not self.conjugate_pressure:  # p / rho^2 of each particle, for the force pass's symmetric pair
+            self.p_over_rho2 = ti.field(dtype, n)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
         self.state = SavedState(self.p, (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho),
                                          ("mass", self.p.mass), ("kind", self.p.kind), ("acc", self.p.acc),
@@ -208,7 +212,7 @@ class Solver:
     def _continuity(self, i, j, dr, r, acc: ti.template()):
         # acc.s: s_i = sum_j V_j v_ij . grad_i W_ij (a wall contributes its prescribed velocity, stored in vel);
         # acc.D (and acc.m): delta-SPH diffusion
-        vf = self.kernel.F(r) * self.p.mass[j] / self.p.rho[j]  # grad_i W_ij V_j = -r_ij vf
+        vf = self.kernel.F(r) * self.p.mass[j] * self.p.inv_rho[j]  # grad_i W_ij V_j = -r_ij vf
         acc.s -= vf * (acc.v_i - self.p.vel[j]).dot(dr)
         if ti.static(self.has_diffusion):
             if self.p.kind[j] == FLUID:
@@ -217,17 +221,16 @@ class Solver:
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
         f = self.kernel.F(r)  # once per pair: grad_i W_ij = -r_ij f
-        inv_rho_j = 1.0 / self.p.rho[j]
+        inv_rho_j = self.p.inv_rho[j]
         if ti.static(self.fused_gradient):
             if self.p.kind[j] == FLUID:
                 self.diffusion.gradient_pair(i, j, dr, f * self.p.mass[j] * inv_rho_j, acc)
         grad = -dr * f
-        p_j = self.eos.pressure(self.p.rho[j])
         pair = 0.0 * inv_rho_j
         if ti.static(self.conjugate_pressure):
-            pair = (acc.p_i + p_j) * acc.inv_rho_i * inv_rho_j
+            pair = (acc.p_i + self.eos.pressure(self.p.rho[j])) * acc.inv_rho_i * inv_rho_j
         else:
-            pair = acc.p_i * acc.inv_rho_i**2 + p_j * inv_rho_j**2
+            pair = acc.p_over_rho2_i + self.p_over_rho2[j]
         if ti.static(self.has_repulsion):
             if self.p.kind[j] != FLUID:
                 self.repulsion.pair(dr, r, acc)
@@ -304,8 +307,10 @@ class Solver:
         """acc_i; returns its viscous power m_i v_i . a_visc_i and wall-repulsion energy m_i phi_i, by name."""
         rho_i = self.p.rho[i]
         zero = self.p.pos[i] * 0.0
-        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), inv_rho_i=1.0 / rho_i, rho_i=rho_i,
+        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), inv_rho_i=self.p.inv_rho[i], rho_i=rho_i,
                          v_i=self.p.vel[i])  # L, g, phi: 0
+        if ti.static(not self.conjugate_pressure):
+            acc.p_over_rho2_i = self.p_over_rho2[i]
         self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
         if ti.static(self.fused_gradient):
             self.diffusion.store_gradient(i, acc)
@@ -337,7 +342,17 @@ class Solver:
     def _forces(self):
         if ti.static(self.has_walls):
             self.walls.extrapolate()
+        self._per_particle_factors()
         self._force_pass()
+
+    @ti.func
+    def _per_particle_factors(self):
+        """1 / rho (and p / rho^2) of every particle, once, for the pair terms of the next pass."""
+        for i in self.p.rho:
+            inv_rho = 1.0 / self.p.rho[i]
+            self.p.inv_rho[i] = inv_rho
+            if ti.static(not self.conjugate_pressure):
+                self.p_over_rho2[i] = self.eos.pressure(self.p.rho[i]) * inv_rho * inv_rho
 
     # ------------------------------------------------------------ integrator
     @ti.func
@@ -371,6 +386,7 @@ class Solver:
                 self.p.pos[i] = self.grid.wrap(self.p.pos[i] + 0.5 * dt * v)
                 self.rho_start[i] = self.p.rho[i]
                 self.p.rho[i] += 0.5 * dt * self.p.drho[i]
+            self.p.inv_rho[i] = 1.0 / self.p.rho[i]  # for the density pass
 
     @ti.func
     def _drift(self):

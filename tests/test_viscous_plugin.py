@@ -29,7 +29,8 @@ def toy_check(params, path):
 
 @ti.data_oriented
 class ToyTerm(Term):
-    """a_i = sum_j m_j 2 mu / (rho_i rho_j) (v_j - v_i) F(r_ij); no wall pair of its own (the default)."""
+    """a_i = sum_j m_j 2 mu / (rho_i rho_j) (v_j - v_i) F(r_ij) (with the particles' inv_rho = 1 / rho); no wall
+    pair of its own (the default)."""
 
     def __init__(self, params, ctx, particles):
         self.two_mu = 2.0 * params.nu * ctx.rho0
@@ -37,7 +38,7 @@ class ToyTerm(Term):
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
-        return -self.two_mu * self.p.mass[j] / (self.p.rho[i] * self.p.rho[j]) * f * vij
+        return -self.two_mu * self.p.mass[j] * self.p.inv_rho[i] * self.p.inv_rho[j] * f * vij
 
 
 TOY = types.SimpleNamespace(

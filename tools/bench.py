@@ -215,6 +215,7 @@ def output_cost(cfg, scene, solver) -> dict:
             values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
             renderer.render(solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png", cfg.output.color_by,
                             unit, 0.0)
+            renderer.flush()  # the whole cost of a frame, though a run overlaps the writing with its steps
 
         def snapshot():
             state = solver.checkpoint()

@@ -51,6 +51,7 @@ class Model(Term):
         vr = vij.dot(dr)
         a = dr * 0.0
         if ti.static(not self.approaching_only) or vr < 0.0:
-            rho_ab = 0.5 * (self.p.rho[i] + self.p.rho[j])
-            a = -self.coef * self.p.mass[j] / rho_ab * vr / (r * r + self.xi2) * f * dr
+            # one division: m_b / rho_ab / (r^2 + xi^2) with rho_ab = (rho_a + rho_b) / 2
+            rho_sum = self.p.rho[i] + self.p.rho[j]
+            a = -2.0 * self.coef * self.p.mass[j] * vr * f / (rho_sum * (r * r + self.xi2)) * dr
         return a

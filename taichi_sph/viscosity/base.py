@@ -82,14 +82,15 @@ class Term:
     ``wall_pair``: the same due to wall particle j, v_ij = v_i - the wall's no-slip velocity (default: ``pair``);
     at no-slip walls only, unless ``at_every_wall`` (a term whose wall pair does not depend on the slip).
     ``continuity(i, s_i)``: sees s_i = rhodot_i / rho_i of the density pass of the same step (default: nothing).
-    ``kinematic``: the term's coefficient is already over rho0 (form: kinematic, ``physical.py``), so ``rho_of(i)``,
-    what a pair divides it by, is 1 instead of rho_i (needs ``self.p``, the particles).
+    ``kinematic``: the term's coefficient is already over rho0 (form: kinematic, ``physical.py``), so
+    ``inv_rho_of(i)``, what a pair multiplies it by, is 1 instead of 1 / rho_i (needs ``self.p``, the particles;
+    their ``inv_rho`` is current in every pass).
     """
     kinematic = False
 
     @ti.func
-    def rho_of(self, i):
-        return 1.0 if ti.static(self.kinematic) else self.p.rho[i]
+    def inv_rho_of(self, i):
+        return 1.0 if ti.static(self.kinematic) else self.p.inv_rho[i]
 
     at_every_wall = False
 

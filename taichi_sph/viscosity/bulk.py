@@ -56,8 +56,8 @@ class Model(Term):
 
     @ti.func
     def _pair(self, i, j, dr, f, s_j):
-        volume_j = self.p.mass[j] / self.p.rho[j]
-        return self.lambda_sph / self.rho_of(i) * volume_j * (self.s[i] + s_j) * f * dr
+        volume_j = self.p.mass[j] * self.p.inv_rho[j]
+        return self.lambda_sph * self.inv_rho_of(i) * volume_j * (self.s[i] + s_j) * f * dr
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
