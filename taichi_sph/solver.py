@@ -50,7 +50,7 @@ from .resolved import resolve
 from .viscosity import terms as viscous_terms
 from .running import Running
 from .saved import SavedState
-from .walls import AdamiWalls, WallCrossing, WallRepulsion
+from .walls import AdamiWalls, WallCrossing, WallNormals, WallRepulsion
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
@@ -98,8 +98,8 @@ class Solver:
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None
         self.body = ChannelForce(exact_flow(cfg)) if physics.has("body_force") else None
-        self.walls = AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity,
-                                physics.has("wall_friction")) if physics.has("walls") else None
+        self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
+        self.walls = self._walls(cfg) if physics.has("walls") else None
         self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx,
                                        ti.f64 if backend.has_f64() else ti.f32) \
             if physics.has("wall_repulsion") else None
@@ -111,7 +111,6 @@ class Solver:
         sh = cfg.shifting
         self.shifting = Shifting(sh.R, sh.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, self.p, self.grid,
                                  self.kernel) if physics.has("shifting") else None
-        self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
         # compile-time switches
         self.has_gravity = self.gravity is not None
         self.has_body_force = self.body is not None
@@ -121,6 +120,7 @@ class Solver:
         self.has_repulsion = self.repulsion is not None
         self.has_viscosity = len(self.viscous) > 0
         self.wall_friction = self.walls is not None and self.walls.no_slip
+        self.free_slip_dummy = self.walls is not None and self.walls.has_dummy and not self.walls.no_slip
         self.has_walls = self.walls is not None
         self.has_shifting = self.shifting is not None
 
@@ -207,6 +207,18 @@ class Solver:
         self._step()
         self.stop_at(1e30)  # no limit
 
+    def _walls(self, cfg):
+        """The wall particles' pressure, and the dummy velocity the viscous terms see: no-slip, or free-slip where
+        a term interacts with free-slip walls (``Term.at_free_slip_walls``)."""
+        physics, dummy, normals = self.physics, None, None
+        if physics.has("wall_friction"):
+            dummy = "no_slip"
+        elif any(term.at_free_slip_walls for term in self.viscous):
+            dummy = "free_slip"
+            normals = WallNormals(physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid],
+                                  physics.support)
+        return AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity, dummy, normals)
+
     # ------------------------------------------------------------ pair terms
     @ti.func
     def _continuity(self, i, j, dr, r, acc: ti.template()):
@@ -248,10 +260,11 @@ class Solver:
                     vij = acc.v_i - self.walls.viscous_velocity(j)
                     for k in ti.static(range(len(self.viscous))):
                         a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
-                else:  # free-slip walls: the terms whose wall pair does not depend on the slip
+                elif ti.static(self.free_slip_dummy):  # free-slip walls: the terms that interact with them
+                    vij = acc.v_i - self.walls.viscous_velocity(j)
                     for k in ti.static(range(len(self.viscous))):
-                        if ti.static(self.viscous[k].at_every_wall):
-                            a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, dr * 0.0)
+                        if ti.static(self.viscous[k].at_free_slip_walls):
+                            a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
                 acc.visc += a_wall
                 if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
                     acc.wall_viscous_power += a_wall.dot(self.p.vel[j])

@@ -2,8 +2,12 @@
 
 For a wall particle w with fluid neighbours f:
     p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf,   rho_w = rho(p_w) (state equation),
-    v_w~ = 2 v_w - sum_f v_f W_wf / sum_f W_wf   (no-slip; used by the viscous term only).
-The continuity equation sees the prescribed wall velocity v_w; free-slip walls exert no viscous force.
+    v_w~ = 2 v_w - v_f~,                    v_f~ = sum_f v_f W_wf / sum_f W_wf   (no-slip),
+    v_w~ = v_f~ + 2 ((v_w - v_f~) . n) n                                          (free-slip),
+the dummy velocity the viscous terms see: no-slip mirrors the whole velocity about the wall's, free-slip only its
+normal component (an impermeable wall without shear stress), with n the wall's normal from the geometry
+(``WallNormals``). At free-slip walls only the terms that ask for it (``Term.at_free_slip_walls``) interact.
+The continuity equation sees the prescribed wall velocity v_w.
 """
 import taichi as ti
 
@@ -12,13 +16,14 @@ from .particles import FLUID, WALL
 
 @ti.data_oriented
 class AdamiWalls:
-    def __init__(self, particles, grid, kernel, eos, gravity, no_slip: bool):
+    def __init__(self, particles, grid, kernel, eos, gravity, dummy: str | None, normals=None):
+        """dummy: the dummy velocity the viscous terms see, "no_slip", "free_slip" (with ``normals``) or None."""
         self.p, self.grid, self.kernel, self.eos = particles, grid, kernel, eos
         self.gravity = gravity  # BodyForce or None
         self.has_gravity = gravity is not None
-        self.no_slip = no_slip
+        self.no_slip, self.has_dummy, self.normals = dummy == "no_slip", dummy is not None, normals
         dim, dtype = particles.dim, particles.dtype
-        self.v_dummy = ti.Vector.field(dim, dtype, particles.n) if no_slip else None
+        self.v_dummy = ti.Vector.field(dim, dtype, particles.n) if self.has_dummy else None
         self.Sums = ti.types.struct(w=dtype, pw=dtype, rw=ti.types.vector(dim, dtype), vw=ti.types.vector(dim, dtype))
 
     @ti.func
@@ -28,7 +33,7 @@ class AdamiWalls:
             acc.w += w
             acc.pw += self.eos.pressure(self.p.rho[j]) * w
             acc.rw += self.p.rho[j] * w * dr
-            if ti.static(self.no_slip):
+            if ti.static(self.has_dummy):
                 acc.vw += self.p.vel[j] * w
 
     @ti.func
@@ -45,15 +50,77 @@ class AdamiWalls:
                     if ti.static(self.has_gravity):
                         p_w += self.gravity.value().dot(acc.rw)
                     rho_w = self.eos.density(p_w / acc.w)
-                    v_w = 2.0 * self.p.vel[i] - acc.vw / acc.w
+                    if ti.static(self.has_dummy):
+                        v_w = self._dummy(i, acc.vw / acc.w)
                 self.p.rho[i] = rho_w
-                if ti.static(self.no_slip):
+                if ti.static(self.has_dummy):
                     self.v_dummy[i] = v_w
 
     @ti.func
+    def _dummy(self, i, v_fluid):
+        v_wall = self.p.vel[i]
+        out = 2.0 * v_wall - v_fluid
+        if ti.static(not self.no_slip):
+            n = self.normals.normal(self.p.pos[i])
+            out = v_fluid + 2.0 * (v_wall - v_fluid).dot(n) * n
+        return out
+
+    @ti.func
     def viscous_velocity(self, j):
-        """Velocity of wall particle j seen by the viscous term (no-slip only)."""
+        """Velocity of wall particle j seen by the viscous terms."""
         return self.v_dummy[j]
+
+
+@ti.data_oriented
+class WallNormals:
+    """The unit normal of the wall surface nearest a wall particle, into the fluid, from the geometry: a tank's
+    shell points to the nearest point of its inside (diagonally in its corners); a wall block points out of its
+    nearest face that has fluid beside it (a fluid block within one kernel support of the face; every face on a
+    non-periodic axis where none has). The fluid's own centroid around a wall particle would tilt at a free surface
+    (measured: a standing wave 59 % off)."""
+
+    def __init__(self, solids, periodic, fluid_boxes, support: float):
+        self.dim = len(periodic)
+        self.solids = tuple((tuple(map(float, s.lo)), tuple(map(float, s.hi)), s.hollow_lo is not None,
+                             (tuple(map(float, s.hollow_lo or s.lo)), tuple(map(float, s.hollow_hi or s.hi))),
+                             self._wet_faces(s, periodic, fluid_boxes, support)) for s in solids)
+
+    @staticmethod
+    def _wet_faces(solid, periodic, fluid_boxes, support):
+        """(axis, side) of the block's faces with fluid beside them; side -1: the face at lo."""
+        faces = [(a, side) for a in range(len(periodic)) if not periodic[a] for side in (-1, 1)]
+
+        def wet(a, side):
+            lo, hi = list(solid.lo), list(solid.hi)
+            lo[a], hi[a] = (solid.lo[a] - support, solid.lo[a]) if side < 0 else (solid.hi[a], solid.hi[a] + support)
+            return any(all(flo[d] < hi[d] and fhi[d] > lo[d] for d in range(len(lo))) for flo, fhi in fluid_boxes)
+
+        return tuple(f for f in faces if wet(*f)) or tuple(faces)
+
+    @ti.func
+    def normal(self, x):
+        n = x * 0.0
+        for k in ti.static(range(len(self.solids))):
+            lo, hi, has_hollow, hollow, faces = ti.static(self.solids[k])
+            inside = True
+            for a in ti.static(range(self.dim)):
+                inside = inside and x[a] >= lo[a] and x[a] <= hi[a]
+            if inside:
+                if ti.static(has_hollow):  # to the nearest point of the inside
+                    d = x * 0.0
+                    for a in ti.static(range(self.dim)):
+                        d[a] = ti.min(ti.max(x[a], hollow[0][a]), hollow[1][a]) - x[a]
+                    n = d / ti.max(d.norm(), 1e-30)
+                else:  # out of the nearest wet face
+                    best = 1e30
+                    for f in ti.static(faces):
+                        a, side = ti.static(f)
+                        gap = (x[a] - lo[a]) if ti.static(side < 0) else (hi[a] - x[a])
+                        if gap < best:
+                            best = gap
+                            n = x * 0.0
+                            n[a] = side
+        return n
 
 
 @ti.data_oriented

@@ -42,7 +42,12 @@ def test_scene_pays_only_for_its_features():
                                                  "walls.slip=free_slip"])
     _, solver = make_solver(cfg)
     assert solver.diffusion.grad_rho is None  # no renormalised gradient for Molteni-Colagrossi
-    assert solver.walls.v_dummy is None  # a free-slip wall keeps no dummy velocity
+    assert solver.walls.v_dummy is not None  # the artificial viscosity sees a free-slip wall's dummy velocity
+    for model in ("morris", "none"):  # terms that do not interact with free-slip walls: no dummy velocity
+        cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "walls.slip=free_slip",
+                                                     f"viscosity={{model: {model}, nu: 1.0e-6}}" if model == "morris"
+                                                     else "viscosity.model=none"])
+        assert make_solver(cfg)[1].walls.v_dummy is None, model
 
 
 def test_energy_budget_closes_at_the_integrator_order(tmp_path):

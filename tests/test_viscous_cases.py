@@ -42,13 +42,15 @@ ACOUSTIC_WALLS = ["domain={lo: [-4 * L / nx, 0.0], hi: [L + 4 * L / nx, 12 * L /
                   "output.snapshot_interval=null"]
 
 
-def test_bulk_term_next_to_walls_keeps_the_acoustic_decay_rate(tmp_path):
+@pytest.mark.parametrize("slip", ["no_slip", "free_slip"])
+def test_bulk_term_next_to_walls_keeps_the_acoustic_decay_rate(tmp_path, slip):
     """A standing acoustic wave between two walls (u = 0 there, an antinode of div v), MG + bulk (lambda = 0.09):
-    the wall particle takes the fluid particle's s (a zero normal gradient of div v). With no-slip walls, whose
-    velocity mirror is odd in the normal component as an impermeable wall's must be, the decay rate converges to
-    (lambda + 2 mu) k^2 / (2 rho0): 16 %, 6.8 %, 3.4 % off at nx = 25, 50, 100. With free-slip walls it stays 7 %
-    low (the normal velocity has no mirror there)."""
+    the wall particle takes the fluid particle's s (a zero normal gradient of div v), and its dummy velocity mirrors
+    the normal velocity at either kind of wall (an impermeable wall's condition). The decay rate converges to
+    (lambda + 2 mu) k^2 / (2 rho0): 16 %, 6.8 %, 3.4 % off at nx = 25, 50, 100, free-slip as no-slip (the wave has
+    no tangential velocity). Without the free-slip mirror it stayed 7 % low at every nx."""
     from helpers import run_case
-    errors = {nx: run_case("acoustic_decay", tmp_path / f"nx{nx}", *ACOUSTIC_WALLS, f"params.nx={nx}").metrics
+    sets = [s for s in ACOUSTIC_WALLS if not s.startswith("walls.slip")] + [f"walls.slip={slip}"]
+    errors = {nx: run_case("acoustic_decay", tmp_path / f"nx{nx}", *sets, f"params.nx={nx}").metrics
               ["gamma_relative_error"] for nx in (50, 100)}
     assert errors[100] < 0.05 and errors[100] < 0.6 * errors[50], errors

@@ -120,3 +120,32 @@ def test_a_moving_wall_does_work_and_the_fluid_dissipates_it(tmp_path):
         rate = np.polyfit(d["t"][steady], d[column][steady], 1)[0]
         assert rate == pytest.approx(mu * U0**2 * Lx / L, rel=0.01), column
     assert np.all(np.diff(d["dissipated"]) >= 0)
+
+
+@pytest.mark.parametrize("case, points, normals", [
+    ("hydrostatic_tank", [[-0.5, 0.5], [0.5, -0.5], [-0.5, -0.5]], [[1, 0], [0, 1], [0.7071068, 0.7071068]]),
+    ("poiseuille", [[0.5, -0.5], [0.5, 1.5]], [[0, 1], [0, -1]]),  # plates: their faces beside the fluid
+])
+def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, points, normals):
+    """The normal a free-slip wall mirrors the velocity about: a tank's shell to its inside (diagonal in a
+    corner), a plate out of its wet face. Points in units of the fluid's extent beyond its box."""
+    import taichi as ti
+
+    from taichi_sph.resolved import resolve
+    from taichi_sph.walls import WallNormals
+    cfg = config.load(CASES / f"{case}.yaml")
+    phys = resolve(cfg)
+    lo, hi = np.min([b.lo for b in cfg.geometry.fluid], axis=0), np.max([b.hi for b in cfg.geometry.fluid], axis=0)
+    x = lo + (hi - lo) * np.asarray(points, float)
+    x = np.where(np.asarray(points) < 0, lo - cfg.dx, np.where(np.asarray(points) > 1, hi + cfg.dx, x))
+    walls = WallNormals(phys.solids, phys.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid], phys.support)
+    out = np.zeros_like(x)
+
+    @ti.kernel
+    def at(x: ti.types.ndarray(), out: ti.types.ndarray()):
+        for k in range(x.shape[0]):
+            n = walls.normal(ti.Vector([x[k, 0], x[k, 1]]))
+            out[k, 0], out[k, 1] = n[0], n[1]
+
+    at(x, out)
+    np.testing.assert_allclose(out, normals, atol=1e-6)

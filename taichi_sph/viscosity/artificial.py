@@ -40,6 +40,8 @@ def at_nu(nu: float, ctx) -> Params:
 
 @ti.data_oriented
 class Model(Term):
+    at_free_slip_walls = True  # MG's form, MG's wall condition
+
     def __init__(self, params: Params, ctx, particles):
         self.coef = params.alpha * ctx.h * ctx.c0
         self.xi2 = 0.01 * ctx.h**2

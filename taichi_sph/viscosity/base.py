@@ -79,8 +79,9 @@ class Term:
 
     ``pair(i, j, r_ij, |r_ij|, f, v_ij)``: the viscous acceleration of fluid particle i due to fluid particle j,
     with f = F(|r_ij|) of the smoothing kernel (grad_i W_ij = -r_ij f, computed once per pair).
-    ``wall_pair``: the same due to wall particle j, v_ij = v_i - the wall's no-slip velocity (default: ``pair``);
-    at no-slip walls only, unless ``at_every_wall`` (a term whose wall pair does not depend on the slip).
+    ``wall_pair``: the same due to wall particle j, v_ij = v_i - the wall's dummy velocity (default: ``pair``);
+    at no-slip walls always, at free-slip walls where ``at_free_slip_walls`` (their dummy velocity mirrors the
+    normal component only, ``walls.py``).
     ``continuity(i, s_i)``: sees s_i = rhodot_i / rho_i of the density pass of the same step (default: nothing).
     ``kinematic``: the term's coefficient is already over rho0 (form: kinematic, ``physical.py``), so
     ``inv_rho_of(i)``, what a pair multiplies it by, is 1 instead of 1 / rho_i (needs ``self.p``, the particles;
@@ -92,7 +93,7 @@ class Term:
     def inv_rho_of(self, i):
         return 1.0 if ti.static(self.kinematic) else self.p.inv_rho[i]
 
-    at_every_wall = False
+    at_free_slip_walls = False
 
     @ti.func
     def wall_pair(self, i, j, dr, r, f, vij):

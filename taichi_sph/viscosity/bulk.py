@@ -46,7 +46,7 @@ def check(params: Params, path: str) -> None:
 
 @ti.data_oriented
 class Model(Term):
-    at_every_wall = True  # the divergence's wall condition holds whatever the slip
+    at_free_slip_walls = True  # the divergence's wall condition holds whatever the slip
 
     def __init__(self, params: Params, effective, ctx, particles):
         self.kinematic = effective.kinematic

@@ -30,6 +30,10 @@ def effective(params: Params, ctx):
 
 @ti.data_oriented
 class Model(Term):
+    # the full stress form: the mirrored normal velocity gives an impermeable wall's normal viscous stress (the
+    # acoustic wave between free-slip walls converges with it and stalls 7 % off without, MG + bulk)
+    at_free_slip_walls = True
+
     def __init__(self, params: Params, ctx, particles):
         self.kinematic = params.form == "kinematic"
         self.k_mu = 2.0 * (ctx.dim + 2) * over_rho(params.kinematic(ctx.rho0) * ctx.rho0, self.kinematic, ctx.rho0)

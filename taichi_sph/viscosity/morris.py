@@ -29,6 +29,8 @@ def effective(params: Params, ctx):
 
 @ti.data_oriented
 class Model(Term):
+    # at_free_slip_walls = False: with the mirrored normal velocity, the standing wave's decay at H/dx = 60 went
+    # 1.5 -> 8.2 % off (a wall layer of O(h)); without it Morris has no free-slip wall force
     def __init__(self, params: Params, ctx, particles):
         self.kinematic = params.form == "kinematic"
         self.two_mu = 2.0 * over_rho(params.kinematic(ctx.rho0) * ctx.rho0, self.kinematic, ctx.rho0)
