@@ -449,33 +449,34 @@ class Solver:
 
     @ti.func
     def _shift(self):
-        if ti.static(self.has_shifting):
-            moved = ti.cast(self.dt_step[None] > 0.0, self.p.dtype)  # a step with dt = 0 shifts nothing
-            self.shifting.apply(self.extremes[ti.static(_X["max_speed"])] * moved)
+        moved = ti.cast(self.dt_step[None] > 0.0, self.p.dtype)  # a step with dt = 0 shifts nothing
+        self.shifting.apply(self.extremes[ti.static(_X["max_speed"])] * moved)
 
     @ti.func
     def _relax_midpoint(self):
-        if ti.static(self.has_relaxation):
-            self.relaxation.velocity(self.time.get() + 0.5 * self.dt_step[None])
-            self.relaxation.density(False)
+        self.relaxation.velocity(self.time.get() + 0.5 * self.dt_step[None])
+        self.relaxation.density(False)
 
     @ti.func
     def _relax_density(self):
-        if ti.static(self.has_relaxation):
-            self.relaxation.density(True)
+        self.relaxation.density(True)
 
     @ti.func
     def _relax_velocity(self):
-        if ti.static(self.has_relaxation):
-            self.relaxation.velocity(self.time.get() + self.dt_step[None])
+        self.relaxation.velocity(self.time.get() + self.dt_step[None])
 
     def _phases(self):
-        """The step as (part, func): each func's loops are top-level loops of the one step kernel."""
-        steps = (("integrate", self._begin), ("integrate", self._half_drift), ("integrate", self._relax_midpoint),
+        """The step as (part, func): each func's loops are top-level loops of the one step kernel; the buffer
+        zones' resets and the shift only where a case has them."""
+        relax = self.has_relaxation
+
+        def relaxed(func):
+            return (("integrate", func),) if relax else ()
+        steps = (("integrate", self._begin), ("integrate", self._half_drift), *relaxed(self._relax_midpoint),
                  ("density", self._density_pass),  # at x^(n+1/2), v^(n+1/2), on the cell lists of x^n
-                 ("integrate", self._drift), ("integrate", self._relax_density), ("neighbours", self._sort),
+                 ("integrate", self._drift), *relaxed(self._relax_density), ("neighbours", self._sort),
                  ("forces", self._forces),  # at x^(n+1), rho^(n+1)
-                 ("integrate", self._end_kick), ("integrate", self._relax_velocity), ("integrate", self._finish))
+                 ("integrate", self._end_kick), *relaxed(self._relax_velocity), ("integrate", self._finish))
         if self.shifting is not None:
             steps += (("shifting", self._shift), ("neighbours", self._sort))
         return steps
