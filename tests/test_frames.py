@@ -43,3 +43,21 @@ def test_frame_text_tells_the_time(tmp_path):
     first, last = (read_png(p)[216:] for p in sorted((result.folder / "frames").glob("frame_*.png"))[::2])
     changed = np.any(first != last, axis=-1)
     assert changed[:, 240:].any() and not changed[:, :240].any()
+
+
+
+def test_a_frame_the_writer_cannot_save_raises_its_error(taichi_cpu, tmp_path):
+    """Frames are captioned and saved by a writer thread: its failure is raised on the calling thread, not lost
+    (here the frame's path is a folder), and the frames before it are written."""
+    import taichi as ti
+
+    from taichi_sph.render import FrameRenderer
+    pos, kind = ti.Vector.field(2, ti.f32, 4), ti.field(ti.i8, 4)
+    pos.from_numpy(np.array([[0.2, 0.2], [0.4, 0.6], [0.6, 0.4], [0.8, 0.8]], np.float32))
+    renderer = FrameRenderer(4, 2, [0.0, 0.0], [1.0, 1.0], 0.05, (64, 48), renderer="gui")
+    (tmp_path / "frame_1.png").mkdir()
+    with pytest.raises(IsADirectoryError):  # by the next render or the flush
+        for k in range(3):
+            renderer.render(pos, kind, np.zeros(4), (0.0, 1.0), tmp_path / f"frame_{k}.png", "speed", "m/s", 0.1 * k)
+        renderer.flush()
+    assert (tmp_path / "frame_0.png").is_file()
