@@ -2,14 +2,16 @@
 reads a step, memory, against the bare pair loop on the same neighbour lists; and whole runs against an older
 revision.
 
-    python tools/bench.py [--cases dam2d_1e4 dam2d_1e5 ...] [--steps 20] [--repeats 3] [--arch cpu|gpu|vulkan|...]
+    python tools/bench.py [--cases dam2d_1e4 dam2d_1e5 ...] [--steps 20] [--repeats 7] [--arch cpu|gpu|vulkan|...]
     python tools/bench.py --cases --against REV [--runs taylor_green dam_break]
 
 Cases: dam2d_3700 (a/dx = 34), dam2d_1e4, dam2d_1e5, dam2d_1e6 (2-D dam break, h = 2 dx, Wendland C2, artificial
 viscosity, delta-SPH, walls), tg2d_2500 (the shipped Taylor-Green, nx = 50) and tg2d_1e5 (Taylor-Green with
 Monaghan-Gingold and shifting), dam3d_2e5 (3-D dam break, h = 1.5 dx). Default: all but dam2d_1e6 and dam3d_2e5
 (add them by name). Figures are medians of the repeats after a warm-up (the fastest repeat too: on a shared machine
-it is the steadier figure); the start-up (scene, fields, JIT compile or offline-cache load) is timed apart.
+it is the steadier figure); each repeat of the steps is followed by one of the bare loop, and the ratio is the
+median of the repeats' ratios (a shared machine's speed drifts within seconds); the start-up (scene, fields, JIT
+compile or offline-cache load) is timed apart.
 ``--against REV`` builds the git revision REV in a temporary worktree and runs each case of ``--runs`` to its end
 with both (``taichi-sph run``, alternating, each on a warm offline cache), printing both walls and their ratio.
 """
@@ -168,8 +170,6 @@ def bench(name: str, args):
     with HostTraffic() as traffic:
         for _ in range(args.steps):
             solver.step()
-    step_s, step_all = timed(lambda: [solver.step() for _ in range(args.steps)], args.repeats)
-    step_s, step_min = step_s / args.steps, min(step_all) / args.steps
     solver.profile = {}
     for _ in range(args.steps):
         solver.step()
@@ -178,9 +178,14 @@ def bench(name: str, args):
     bare.run()
     bare.count()
     pairs = int(bare.pairs[None])
-    # timed like the step: repeats of args.steps launches back to back
-    bare_s, bare_all = timed(lambda: [bare.run() for _ in range(args.steps)], max(args.repeats, 5))
-    bare_s, bare_all = bare_s / args.steps, [b / args.steps for b in bare_all]
+    # repeats of args.steps steps, each followed by args.steps bare loops (launched back to back like the steps):
+    # a ratio from neighbouring timings, so the machine's drift on a shared host cancels
+    step_all, bare_all = [], []
+    for _ in range(args.repeats):
+        step_all.append(timed(lambda: [solver.step() for _ in range(args.steps)], 1)[0] / args.steps)
+        bare_all.append(timed(lambda: [bare.run() for _ in range(args.steps)], 1)[0] / args.steps)
+    step_s, step_min, bare_s = statistics.median(step_all), min(step_all), statistics.median(bare_all)
+    ratio = statistics.median(s / b for s, b in zip(step_all, bare_all))
     passes = 2  # the density pass at the midpoint and the force pass (the Antuono gradient rides along the latter)
     out = output_cost(cfg, scene, solver)
     per_sim_s = 1.0 / solver.clock().dt
@@ -196,7 +201,8 @@ def bench(name: str, args):
     print(f"pairs inside the support: {pairs / n:.1f} per particle; {passes} neighbour passes a step -> "
           f"{passes * pairs / step_s:.3g} pair interactions/s")
     print(f"bare pair loop (sum W over the same lists): {1e3 * bare_s:.2f} ms -> {pairs / bare_s:.3g} pairs/s; "
-          f"full step = {step_s / bare_s:.2f} x bare loop (fastest of each: {step_min / min(bare_all):.2f} x)")
+          f"full step = {ratio:.2f} x bare loop (median of the repeats' ratios; of the fastest of each: "
+          f"{step_min / min(bare_all):.2f} x)")
     busy = sum(split.values())
     print("split of a step: " + ", ".join(f"{k} {100 * v / busy:.0f} %" for k, v in
                                         sorted(split.items(), key=lambda kv: -kv[1])))
@@ -262,7 +268,7 @@ def main():
     ap.add_argument("--cases", nargs="*", default=["dam2d_3700", "tg2d_2500", "dam2d_1e4", "dam2d_1e5", "tg2d_1e5"],
                     choices=list(CASES))
     ap.add_argument("--steps", type=int, default=20)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--arch", choices=list(ARCHS), default="cpu")
     ap.add_argument("--against", metavar="REV", help="a git revision to run --runs against")
     ap.add_argument("--runs", nargs="+", default=["taylor_green", "dam_break"], help="cases run to their end")
