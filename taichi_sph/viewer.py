@@ -1,7 +1,8 @@
 """``taichi-sph view CASE``: the case running live in a GGUI window.
 
 Keys: space pause/resume, n (or right arrow) one step while paused, r reset, c next colouring
-(speed, pressure, density, vorticity), m next viscous model (restart at the same shear viscosity), s screenshot,
+(speed, pressure, density, vorticity), m next viscous model (restart at the same shear viscosity and form, with
+the bulk term where the model takes it), s screenshot,
 q or Escape quit. The panel shows t, dt and its limit, particle-steps/s and the energy.
 """
 import time
@@ -20,14 +21,20 @@ BATCH = 10  # steps between reads of the clock
 
 
 def viscosity_at(cfg, model: str, nu: float):
-    """The case's viscosity section for ``model`` at shear viscosity nu (no addon)."""
-    return replace(cfg.viscosity, model=model, params=REGISTRY[model].at_nu(nu, context(cfg)),
-                   **{key: None for key in ADDONS})
+    """The viscosity section of the case ``cfg`` for ``model`` at shear viscosity nu, with the case's form (dynamic
+    or kinematic) where the model has one and the case's addons that complete the model."""
+    params = REGISTRY[model].at_nu(nu, context(cfg))
+    form = getattr(cfg.viscosity.params, "form", None)
+    if form is not None and hasattr(params, "form"):
+        params = replace(params, form=form)
+    kept = {key: getattr(cfg.viscosity, key) if ADDONS[key].COMPLETES == model else None for key in ADDONS}
+    return replace(cfg.viscosity, model=model, params=params, **kept)
 
 
 class Viewer:
     def __init__(self, cfg, shots: Path, echo=print, budget_s: float = 0.03):
         self.cfg, self.shots, self.echo, self.budget_s = cfg, Path(shots), echo, budget_s
+        self.case = cfg  # as loaded: a model switch takes its form and addons from it
         init_taichi(cfg)
         self.window = ti.ui.Window(f"taichi-sph: {cfg.name}", tuple(cfg.output.image_size), vsync=False)
         self.gui = self.window.get_gui()
@@ -65,7 +72,7 @@ class Viewer:
             model = models[(models.index(self.cfg.viscosity.model) + 1) % len(models)]
             eff = self.solver.physics.effective
             nu = eff.nu if eff is not None else 1e-6
-            self._start(replace(self.cfg, viscosity=viscosity_at(self.cfg, model, nu)))
+            self._start(replace(self.cfg, viscosity=viscosity_at(self.case, model, nu)))
             self.echo(f"viscous model {model} (nu = {nu:.3g} m^2/s), restarted")
         elif key == "s":
             self._screenshot = True

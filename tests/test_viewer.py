@@ -74,3 +74,17 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
     coloured = (np.ptp(img.astype(int), axis=-1) > 60).mean()  # viridis particles
     grey = (np.all(np.abs(img.astype(int) - 153) < 12, axis=-1)).mean()  # the walls
     assert coloured > 0.01 and grey > 0.01
+
+
+def test_a_model_switch_keeps_the_form_and_the_addons_of_the_case():
+    """The viewer's m key: the next model at the same nu, in the case's form where the model has one, with the
+    case's bulk term where the model takes it (MG), whatever models came between."""
+    from taichi_sph import config
+    from taichi_sph.viewer import viscosity_at
+    from conftest import CASES
+    case = config.load(CASES / "decelerating_channel.yaml")  # MG + bulk, kinematic
+    morris = viscosity_at(case, "morris", 0.02)
+    assert morris.model == "morris" and morris.params.form == "kinematic" and morris.bulk is None
+    assert viscosity_at(case, "artificial", 0.02).bulk is None
+    mg = viscosity_at(case, "monaghan_gingold", 0.02)
+    assert mg.params.form == "kinematic" and mg.params.nu == 0.02 and mg.bulk == case.viscosity.bulk
