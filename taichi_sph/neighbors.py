@@ -5,16 +5,20 @@ Cells are at least half a support radius wide, so the neighbours of a particle l
 support wide scan 144 dx^2: every candidate costs a distance test, and in the vectorised pair loops the whole
 body). On a periodic axis the cell index wraps and the pair distance takes the minimum image.
 The order inside a cell follows the previous particle order, so the sort (and every sum after it) is deterministic.
+On the CPU a heavy pair body can run apart from the scan (``for_each_neighbor_buffered``): the scan only keeps the
+indices of the neighbours, in a buffer on the stack, and the body then runs over them in the same order.
 """
 import math
 
 import numpy as np
 import taichi as ti
+from taichi.lang import impl
 
 from .particles import SERIAL_BELOW
 
 SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 REACH = 2  # cells per support radius: a particle's neighbours lie within REACH cells of its own
+BUFFER_MAX = 256  # the largest neighbour buffer kept on the stack; above it the body runs inside the scan
 
 
 def cells_along(length: float, support: float, skin: float) -> int:
@@ -33,9 +37,11 @@ def min_periodic_length(support: float, skin: float) -> float:
 
 @ti.data_oriented
 class CellGrid:
-    def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float, skin: float = 0.0):
+    def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float, skin: float = 0.0,
+                 buffer_spacing: float = 0.0):
         """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
-        sort is still found by every neighbour within the support."""
+        sort is still found by every neighbour within the support. ``buffer_spacing``: the lattice's dx, which
+        sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none."""
         self.dim, self.n = dim, n_particles
         self.serial = n_particles < SERIAL_BELOW  # the sort's loops run serially (see particles.SERIAL_BELOW)
         self.support = support
@@ -63,6 +69,13 @@ class CellGrid:
         self.slot = ti.field(ti.i32, n_particles)
         self.order = ti.field(ti.i32, n_particles)  # order[new index] = old index
         self.escaped = ti.field(ti.i32, ())  # first particle found outside a non-periodic side, or -1
+        spacing = buffer_spacing
+        lattice = (math.pi if dim == 2 else 4.0 * math.pi / 3.0) * (support / spacing)**dim if spacing else 0.0
+        self.capacity = int(2.0 * lattice) + 16
+        self.buffered = bool(spacing) and self.capacity <= BUFFER_MAX and impl.current_cfg().arch == ti.cpu
+        if self.buffered:
+            self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32), count=ti.i32)
+            self.crowded = ti.field(ti.i32, ())  # the most neighbours a particle had beyond the buffer, else 0
 
     # ------------------------------------------------------------ cells
     @ti.func
@@ -172,6 +185,31 @@ class CellGrid:
         (not unrolled): one copy of the pair body per kernel keeps the compile time small.
         """
         self.around(i, pos[i], pos, body, acc)
+
+    @ti.func
+    def for_each_neighbor_buffered(self, i, pos: ti.template(), body: ti.template(), acc: ti.template()):
+        """``for_each_neighbor``, with the scan apart from ``body`` where the grid keeps a buffer: a body that
+        branches (on wall neighbours, the force pass) keeps LLVM from vectorising the scan loop around it. A
+        particle with more neighbours than the buffer holds (the fluid compressed twice over: a blow-up) raises
+        ``crowded``."""
+        if ti.static(self.buffered):
+            kept = self.Buffer(count=0)
+            self.around(i, pos[i], pos, self._keep, kept)
+            if kept.count > self.capacity:
+                ti.atomic_max(self.crowded[None], kept.count)
+            xi = pos[i]
+            for k in range(ti.min(kept.count, self.capacity)):
+                j = kept.j[k]
+                dr = self.separation(xi, pos[j])
+                body(i, j, dr, dr.norm(), acc)
+        else:
+            self.around(i, pos[i], pos, body, acc)
+
+    @ti.func
+    def _keep(self, i, j, dr, r, kept: ti.template()):
+        if kept.count < self.capacity:
+            kept.j[kept.count] = j
+        kept.count += 1
 
     @ti.func
     def around(self, i, xi, pos: ti.template(), body: ti.template(), acc: ti.template()):

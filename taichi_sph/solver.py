@@ -59,7 +59,8 @@ ROW = SUMS + ("dissipation_power", "wall_energy", "deepest", "dt", "dt0") + RUNN
     tuple(f"{name}_comp" for name in RUNNING)  # *_comp: the compensations of f32 running sums (else 0)
 EXTREMES = ("max_speed", "max_acceleration")  # what the dt rule reads, by name: self.extremes[_X["max_speed"]]
 _X = {name: k for k, name in enumerate(EXTREMES)}
-COUNTS = ("step", "limit", "reached", "bad", "escaped")  # bad: 4 k + quantity of the first non-finite k, else 4 n
+COUNTS = ("step", "limit", "reached", "bad", "escaped", "crowded")  # bad: 4 k + quantity of the first non-finite k,
+# else 4 n; crowded: the most neighbours of a particle beyond the force pass's buffer, else 0
 
 
 @dataclass(frozen=True)
@@ -92,8 +93,9 @@ class Solver:
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
+        # the force pass's pair body branches on wall neighbours; with walls its scan runs apart (neighbors.py)
         self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support,
-                             SKIN * cfg.h)
+                             SKIN * cfg.h, cfg.dx if physics.has("walls") else 0.0)
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None
@@ -324,7 +326,7 @@ class Solver:
                          v_i=self.p.vel[i])  # L, g, phi: 0
         if ti.static(not self.conjugate_pressure):
             acc.p_over_rho2_i = self.p_over_rho2[i]
-        self.grid.for_each_neighbor(i, self.p.pos, self._momentum, acc)
+        self.grid.for_each_neighbor_buffered(i, self.p.pos, self._momentum, acc)
         if ti.static(self.fused_gradient):
             self.diffusion.store_gradient(i, acc)
         if ti.static(self.has_shifting):
@@ -664,6 +666,9 @@ class Solver:
         if ti.static(self.check_crossing):
             row[ti.static(ROW.index("deepest"))] = self.crossing.deepest[None]
         counts[ti.static(COUNTS.index("escaped"))] = self.grid.escaped[None]
+        counts[ti.static(COUNTS.index("crowded"))] = 0
+        if ti.static(self.grid.buffered):
+            counts[ti.static(COUNTS.index("crowded"))] = self.grid.crowded[None]
         counts[ti.static(COUNTS.index("bad"))] = self.first_bad[None]
         self._write_clock(row, counts)
 
@@ -673,6 +678,7 @@ class Solver:
         self._reduce(values, counts)
         got = {name: float(values[k]) for k, name in enumerate(ROW)}
         self._flags = {"bad": int(counts[COUNTS.index("bad")]), "escaped": int(counts[COUNTS.index("escaped")]),
+                       "crowded": int(counts[COUNTS.index("crowded")]),
                        "deepest": got["deepest"]}
         self.row_clock = self._clock_from(values, counts)
         self._row_state = self._state_from(values, counts)
@@ -757,6 +763,10 @@ class Solver:
             out = np.any(((pos < lo) | (pos >= hi))[:, closed], axis=1)
             k = int(np.argmax(out))
             return f"particle {k} left the domain [{lo}, {hi}] at position {pos[k]} (t = {t:.6g})"
+        if self._flags["crowded"] > 0:
+            return (f"a particle had {self._flags['crowded']} neighbours within the kernel support, more than the "
+                    f"force pass's buffer holds ({self.grid.capacity}: twice a lattice's, and 16): the fluid is "
+                    f"compressed twice over (t = {t:.6g})")
         return None
 
 

@@ -32,13 +32,26 @@ class NeighborLister:
             self.count[i] = acc
 
 
-def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None):
-    """Neighbour sets from the cell lists of x, searched at the positions ``moved`` (default x)."""
+@ti.data_oriented
+class BufferedLister(NeighborLister):
+    """The same lists through ``for_each_neighbor_buffered``: the scan keeps the indices, the body runs after."""
+
+    @ti.kernel
+    def list_all(self):
+        for i in self.pos:
+            acc = 0
+            self.grid.for_each_neighbor_buffered(i, self.pos, self._record, acc)
+            self.count[i] = acc
+
+
+def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None, buffer_spacing=0.0):
+    """Neighbour sets from the cell lists of x, searched at the positions ``moved`` (default x); with a
+    ``buffer_spacing``, through the buffered traversal."""
     n, dim = x.shape
     pos = ti.Vector.field(dim, ti.f64, n)
     pos.from_numpy(x)
-    grid = CellGrid(n, dim, lo, hi, periodic, support, skin)
-    lister = NeighborLister(grid, pos)
+    grid = CellGrid(n, dim, lo, hi, periodic, support, skin, buffer_spacing)
+    lister = (BufferedLister if buffer_spacing else NeighborLister)(grid, pos)
     lister.build()
     order = grid.order.to_numpy()
     assert sorted(order) == list(range(n))  # a permutation
@@ -110,3 +123,20 @@ def test_periodic_axis_needs_five_cells(taichi_cpu):
     with pytest.raises(ValueError, match=r"the domain \(0.24\) must span at least 0.25"):  # 2.5 supports of 0.1
         CellGrid(10, 2, [0, 0], [0.24, 1.0], [True, False], 0.1)
     CellGrid(10, 2, [0, 0], [0.25, 1.0], [True, False], 0.1)  # five cells: enough
+
+
+@pytest.mark.parametrize("periodic", [[False, False], [True, True]])
+def test_buffered_traversal_finds_the_same_neighbours_and_flags_a_crowd(taichi_cpu, periodic):
+    """The force pass's traversal (the scan keeps the indices, the body runs after) finds the brute-force sets;
+    a buffer sized for a sparser lattice keeps the first ``capacity`` and raises ``crowded`` to the real count."""
+    rng = np.random.default_rng(3)
+    lo, hi, support = np.zeros(2), np.array([1.0, 0.8]), 0.13
+    x = lo + rng.random((900, 2)) * (hi - lo)  # ~40 neighbours each
+    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support / 4)
+    assert grid.buffered and grid.capacity == 116
+    assert found == brute_force(x, lo, hi, periodic, support)
+    assert grid.crowded[None] == 0
+    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support)  # capacity 22
+    exact = brute_force(x, lo, hi, periodic, support)
+    assert grid.capacity == 22 and grid.crowded[None] == max(len(s) for s in exact) > 22
+    assert all(len(f) == min(len(s), 22) and f <= s for f, s in zip(found, exact))

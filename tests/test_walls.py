@@ -149,3 +149,21 @@ def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, 
 
     at(x, out)
     np.testing.assert_allclose(out, normals, atol=1e-6)
+
+
+def test_a_fluid_compressed_twice_over_stops_the_run_with_its_message(taichi_cpu):
+    """The force pass keeps a particle's neighbours in a buffer of twice a lattice's; a denser crowd (a blow-up)
+    is a health failure with its own message, not neighbours silently left out."""
+    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
+    _, solver = make_solver(cfg)
+    assert solver.grid.buffered
+    state = solver.checkpoint()
+    fluid = state["kind"] == FLUID
+    centre = state["pos"][fluid].mean(axis=0)
+    state["pos"][fluid] = centre + 0.4 * (state["pos"][fluid] - centre)  # 6x the lattice's density
+    solver.restore(state)
+    solver.diagnostics()
+    assert solver.health() is None  # the restored state itself is finite and inside
+    solver.step()
+    solver.diagnostics()
+    assert "neighbours within the kernel support" in solver.health()
