@@ -10,8 +10,11 @@ MAX_NEIGHBORS = 256
 
 @ti.data_oriented
 class NeighborLister:
-    def __init__(self, grid: CellGrid, pos):
-        self.grid, self.pos = grid, pos
+    """Every particle's neighbours, through ``for_each_neighbor`` or (``buffered``) ``for_each_neighbor_buffered``,
+    where the scan keeps the indices and the body runs after."""
+
+    def __init__(self, grid: CellGrid, pos, buffered: bool = False):
+        self.grid, self.pos, self.buffered = grid, pos, buffered
         self.count = ti.field(ti.i32, grid.n)
         self.ids = ti.field(ti.i32, (grid.n, MAX_NEIGHBORS))
 
@@ -28,19 +31,10 @@ class NeighborLister:
     def list_all(self):
         for i in self.pos:
             acc = 0
-            self.grid.for_each_neighbor(i, self.pos, self._record, acc)
-            self.count[i] = acc
-
-
-@ti.data_oriented
-class BufferedLister(NeighborLister):
-    """The same lists through ``for_each_neighbor_buffered``: the scan keeps the indices, the body runs after."""
-
-    @ti.kernel
-    def list_all(self):
-        for i in self.pos:
-            acc = 0
-            self.grid.for_each_neighbor_buffered(i, self.pos, self._record, acc)
+            if ti.static(self.buffered):
+                self.grid.for_each_neighbor_buffered(i, self.pos, self._record, acc)
+            else:
+                self.grid.for_each_neighbor(i, self.pos, self._record, acc)
             self.count[i] = acc
 
 
@@ -51,7 +45,7 @@ def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None, buff
     pos = ti.Vector.field(dim, ti.f64, n)
     pos.from_numpy(x)
     grid = CellGrid(n, dim, lo, hi, periodic, support, skin, buffer_spacing)
-    lister = (BufferedLister if buffer_spacing else NeighborLister)(grid, pos)
+    lister = NeighborLister(grid, pos, buffered=bool(buffer_spacing))
     lister.build()
     order = grid.order.to_numpy()
     assert sorted(order) == list(range(n))  # a permutation
