@@ -6,7 +6,8 @@ support wide scan 144 dx^2: every candidate costs a distance test, and in the ve
 body). On a periodic axis the cell index wraps and the pair distance takes the minimum image.
 The order inside a cell follows the previous particle order, so the sort (and every sum after it) is deterministic.
 On the CPU a heavy pair body can run apart from the scan (``for_each_neighbor_buffered``): the scan only keeps the
-indices of the neighbours, in a buffer on the stack, and the body then runs over them in the same order.
+indices and distances of the neighbours, in a buffer on the stack, and the body then runs over them in the same
+order.
 """
 import math
 
@@ -38,10 +39,11 @@ def min_periodic_length(support: float, skin: float) -> float:
 @ti.data_oriented
 class CellGrid:
     def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float, skin: float = 0.0,
-                 buffer_spacing: float = 0.0):
+                 buffer_spacing: float = 0.0, real=ti.f32):
         """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
         sort is still found by every neighbour within the support. ``buffer_spacing``: the lattice's dx, which
-        sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none."""
+        sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none;
+        ``real``: the positions' float type (the buffer keeps each neighbour's distance)."""
         self.dim, self.n = dim, n_particles
         self.serial = n_particles < SERIAL_BELOW  # the sort's loops run serially (see particles.SERIAL_BELOW)
         self.support = support
@@ -74,7 +76,8 @@ class CellGrid:
         self.capacity = int(2.0 * lattice) + 16
         self.buffered = bool(spacing) and self.capacity <= BUFFER_MAX and impl.current_cfg().arch == ti.cpu
         if self.buffered:
-            self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32), count=ti.i32)
+            self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32),
+                                          r=ti.types.vector(self.capacity, real), count=ti.i32)
             self.crowded = ti.field(ti.i32, ())  # the most neighbours a particle had beyond the buffer, else 0
 
     # ------------------------------------------------------------ cells
@@ -200,8 +203,7 @@ class CellGrid:
             xi = pos[i]
             for k in range(ti.min(kept.count, self.capacity)):
                 j = kept.j[k]
-                dr = self.separation(xi, pos[j])
-                body(i, j, dr, dr.norm(), acc)
+                body(i, j, self.separation(xi, pos[j]), kept.r[k], acc)
         else:
             self.around(i, pos[i], pos, body, acc)
 
@@ -209,6 +211,7 @@ class CellGrid:
     def _keep(self, i, j, dr, r, kept: ti.template()):
         if kept.count < self.capacity:
             kept.j[kept.count] = j
+            kept.r[kept.count] = r
         kept.count += 1
 
     @ti.func

@@ -95,7 +95,7 @@ class Solver:
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
         # the force pass's pair body branches on wall neighbours; with walls its scan runs apart (neighbors.py)
         self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support,
-                             SKIN * cfg.h, cfg.dx if physics.has("walls") else 0.0)
+                             SKIN * cfg.h, cfg.dx if physics.has("walls") else 0.0, dtype)
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None

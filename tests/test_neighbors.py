@@ -44,7 +44,7 @@ def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None, buff
     n, dim = x.shape
     pos = ti.Vector.field(dim, ti.f64, n)
     pos.from_numpy(x)
-    grid = CellGrid(n, dim, lo, hi, periodic, support, skin, buffer_spacing)
+    grid = CellGrid(n, dim, lo, hi, periodic, support, skin, buffer_spacing, ti.f64)
     lister = NeighborLister(grid, pos, buffered=bool(buffer_spacing))
     lister.build()
     order = grid.order.to_numpy()
