@@ -6,7 +6,8 @@ FLUID, WALL = 0, 1
 STATE = ("pos", "vel", "rho", "mass", "kind")
 # below this many particles the light loops of a step (kicks, drifts, sort, reorder) run serially on the calling
 # thread: a parallel loop of the CPU backend costs a thread-pool round trip (tens of microseconds) whatever its size
-SERIAL_BELOW = 4000
+# (measured with tools/bench.py: serial pays at 1e4 particles, not at 1e5)
+SERIAL_BELOW = 30000
 
 
 @ti.data_oriented
