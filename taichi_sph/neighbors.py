@@ -71,10 +71,10 @@ class CellGrid:
         self.slot = ti.field(ti.i32, n_particles)
         self.order = ti.field(ti.i32, n_particles)  # order[new index] = old index
         self.escaped = ti.field(ti.i32, ())  # first particle found outside a non-periodic side, or -1
-        spacing = buffer_spacing
-        lattice = (math.pi if dim == 2 else 4.0 * math.pi / 3.0) * (support / spacing)**dim if spacing else 0.0
+        ball = math.pi if dim == 2 else 4.0 * math.pi / 3.0
+        lattice = ball * (support / buffer_spacing)**dim if buffer_spacing else 0.0  # neighbours on a lattice
         self.capacity = int(2.0 * lattice) + 16
-        self.buffered = bool(spacing) and self.capacity <= BUFFER_MAX and impl.current_cfg().arch == ti.cpu
+        self.buffered = bool(buffer_spacing) and self.capacity <= BUFFER_MAX and impl.current_cfg().arch == ti.cpu
         if self.buffered:
             self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32),
                                           r=ti.types.vector(self.capacity, real), count=ti.i32)
