@@ -197,11 +197,7 @@ class TaylorGreenProbe:
         lo, hi = solver.domain
         self.k, self.lo, self.U = 2.0 * math.pi / (hi[0] - lo[0]), lo, cfg.initial.U
         self.rate = 2.0 * solver.physics.effective.nu * self.k**2
-        self.log = output.CsvLog(folder / "taylor_green.csv", append=resume)
-        self.rows = []
-        if resume:
-            old = output.read_csv(folder / "taylor_green.csv")
-            self.rows = [dict(zip(old, values)) for values in zip(*old.values())]
+        self.log, self.rows = _log_with_rows(folder / "taylor_green.csv", resume)
 
     def record(self, t, row, state):
         fluid = state["kind"] == FLUID
@@ -247,11 +243,7 @@ class ChannelDecayProbe:
         self.flow, (self.lo, self.hi) = exact_flow(cfg), cfg.probes.channel_decay.interior
         self.pressure, eff = solver.pressure, solver.physics.effective
         self.model_ratio = eff.lam / eff.mu if eff is not None and eff.mu > 0 else None
-        self.log = output.CsvLog(folder / "channel_decay.csv", append=resume)
-        self.rows = []
-        if resume:
-            old = output.read_csv(folder / "channel_decay.csv")
-            self.rows = [dict(zip(old, values)) for values in zip(*old.values())]
+        self.log, self.rows = _log_with_rows(folder / "channel_decay.csv", resume)
 
     def record(self, t, row, state):
         x = state["pos"]
@@ -475,6 +467,15 @@ PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay"
           "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe,
           "channel_decay": ChannelDecayProbe, "standing_wave": StandingWaveProbe, "pressure": PressureProbe,
           "height": HeightProbe}
+
+
+def _log_with_rows(path, resume: bool):
+    """A probe's CSV log and its rows so far, by name (those of the interrupted run when resuming)."""
+    rows = []
+    if resume:
+        old = output.read_csv(path)
+        rows = [dict(zip(old, values)) for values in zip(*old.values())]
+    return output.CsvLog(path, append=resume), rows
 
 
 def check(cfg) -> None:
