@@ -48,7 +48,8 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
             if window or viewer.poll() is not None:
                 break
             time.sleep(0.5)
-        assert window, viewer.stderr.read() if viewer.poll() is not None else "no window"
+        assert window, (f"the viewer exited with status {viewer.returncode}: stdout {viewer.stdout.read()[-2000:]!r}, "
+                        f"stderr {viewer.stderr.read()[-2000:]!r}") if viewer.poll() is not None else "no window"
         xdotool(display, "windowfocus", window[0])
         time.sleep(1.5)  # let it run a little
         for key in ("c", "m", "space", "n"):
