@@ -37,32 +37,36 @@ class EnergyBudget:
     or moving walls: its drift over the energy that moved (max E_kin, max |E_pot - E_pot(0)|) is the closure."""
 
     def __init__(self, previous: Path | None = None):
-        self.rows = []
+        self.first = self.last = None  # rows by name: budget, kinetic, potential
+        self.max_kinetic = self.max_potential_change = 0.0
         if previous is not None:
             old = output.read_csv(previous)
-            self.rows = [{k: float(old[k][n]) for k in ("budget", "kinetic", "potential")}
-                         for n in range(len(old["t"]))]
+            for n in range(len(old["t"])):
+                self.record({k: float(old[k][n]) for k in ("budget", "kinetic", "potential")})
 
     def record(self, row: dict) -> None:
-        self.rows.append({k: row[k] for k in ("budget", "kinetic", "potential")})
+        self.last = {k: row[k] for k in ("budget", "kinetic", "potential")}
+        if self.first is None:
+            self.first = self.last
+        self.max_kinetic = max(self.max_kinetic, self.last["kinetic"])
+        self.max_potential_change = max(self.max_potential_change,
+                                        abs(self.last["potential"] - self.first["potential"]))
 
     def _scale(self) -> float:
-        first = self.rows[0]
-        return max(max(r["kinetic"] for r in self.rows),
-                   max(abs(r["potential"] - first["potential"]) for r in self.rows), 1e-300)
+        return max(self.max_kinetic, self.max_potential_change, 1e-300)
 
     def growth_error(self, limit: float, t: float):
         """A message when the budget has gained more than ``limit`` times the energy that moved: energy created
         by an instability (an unstable time step, say), which no physical term can supply."""
-        gain = (self.rows[-1]["budget"] - self.rows[0]["budget"]) / self._scale()
+        gain = (self.last["budget"] - self.first["budget"]) / self._scale()
         if gain > limit:
             return (f"the energy budget grew by {gain:.3g} x the energy that moved (stop_if.energy_growth = "
                     f"{limit:g}) at t = {t:.6g}: an instability")
         return None
 
     def finish(self) -> dict:
-        if not self.rows:
+        if self.first is None:
             return {}
         scale = self._scale()
-        return {"energy_budget_closure": abs(self.rows[-1]["budget"] - self.rows[0]["budget"]) / scale,
+        return {"energy_budget_closure": abs(self.last["budget"] - self.first["budget"]) / scale,
                 "energy_scale": scale}

@@ -7,6 +7,7 @@ import json
 import math
 
 import numpy as np
+import taichi as ti
 
 from . import output, references
 from .body_force import exact_flow
@@ -16,10 +17,12 @@ from .particles import FLUID
 from .resolved import fluid_span, resolve
 
 
+@ti.data_oriented
 class FrontProbe:
     """Dam-break surge front: Z = (x_front - x_back) / a against T = n t sqrt(|g| / a) (Martin & Moyce 1952), with
     n^2 = column height / a from the geometry, written to front.csv. The experiments shipped are for n^2 = 2 (a
-    column twice as high as wide); for another n the errors against them are null."""
+    column twice as high as wide); for another n the errors against them are null. The front (the largest x of a
+    fluid particle) is found on the device: a diagnostics row reads one number, not the state."""
 
     @staticmethod
     def requires(cfg):
@@ -33,13 +36,24 @@ class FrontProbe:
         self.n2 = (column.hi[1] - column.lo[1]) / self.a
         self.scale = math.sqrt(self.n2 * g / self.a)
         self.log = output.CsvLog(folder / "front.csv", append=resume)
+        self.p = solver.p
+        self.furthest = ti.field(solver.p.dtype, ())
         self.T, self.Z = [], []
         if resume and (folder / "front.csv").is_file():
             old = output.read_csv(folder / "front.csv")
             self.T, self.Z = list(old["T"]), list(old["Z"])
 
+    @ti.kernel
+    def _find_front(self):
+        self.furthest[None] = -math.inf
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
+            if self.p.kind[i] == FLUID:
+                ti.atomic_max(self.furthest[None], self.p.pos[i][0])
+
     def record(self, t, row, state):
-        x_front = float(state["pos"][state["kind"] == FLUID, 0].max()) + self.half_dx
+        self._find_front()
+        x_front = float(self.furthest[None]) + self.half_dx
         T, Z = t * self.scale, (x_front - self.x0) / self.a
         self.T.append(T)
         self.Z.append(Z)

@@ -27,7 +27,8 @@ class SavedState:
     def _transfer(self, table: ti.types.ndarray(), kinds: ti.types.ndarray(), source: ti.template(),
                   out: ti.template()):
         """table (n x columns) and kinds <- the fields (source 0) or their copies (1); with out False, ->."""
-        for i in self.p.pos:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             for m in ti.static(range(len(self.saved))):
                 f = ti.static(self._sources[source][m])
                 col, size = ti.static(self._layout[m][0], self._layout[m][1])
@@ -51,7 +52,8 @@ class SavedState:
     @ti.kernel
     def keep(self):
         """Copy the fields on the device."""
-        for i in self.p.pos:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             for m in ti.static(range(len(self.saved))):
                 self.copies[m][i] = self.saved[m][1][i]
 

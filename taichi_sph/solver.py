@@ -634,7 +634,8 @@ class Solver:
         for k in ti.static(range(len(SUMS))):
             self.sums[k] = 0.0
         self.first_bad[None] = 4 * self.p.n
-        for i in self.p.pos:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             quantity = -1
             if not self._finite(self.p.rho[i]):
                 quantity = 2
