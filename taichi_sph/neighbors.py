@@ -3,7 +3,8 @@
 Cells are at least half a support radius wide, so the neighbours of a particle lie within two cells of its own
 (5^n cells: in 2-D with h = 2 dx, 100 dx^2 scanned per particle for the 50 dx^2 inside the support, where cells one
 support wide scan 144 dx^2: every candidate costs a distance test, and in the vectorised pair loops the whole
-body). On a periodic axis the cell index wraps and the pair distance takes the minimum image.
+body). On a periodic axis the cell index wraps, and the pair distance is taken from the image of the particle that
+faces the wrapped cells (chosen per row of cells, so the scan itself has no branch on it).
 The order inside a cell follows the previous particle order, so the sort (and every sum after it) is deterministic.
 On the CPU a heavy pair body can run apart from the scan (``for_each_neighbor_buffered``): the scan only keeps the
 indices and distances of the neighbours, in a buffer on the stack, and the body then runs over them in the same
@@ -216,36 +217,66 @@ class CellGrid:
 
     @ti.func
     def around(self, i, xi, pos: ti.template(), body: ti.template(), acc: ti.template()):
-        """``for_each_neighbor`` of the point xi (particle i, or i = -1 for a point that is no particle)."""
-        ci = self.cell_coord(xi)
+        """``for_each_neighbor`` of the point xi (particle i, or i = -1 for a point that is no particle).
+
+        On a periodic axis xi may lie up to the margin outside the box (the midpoint positions are not wrapped)
+        and r_ij = (xi + s) - x_j, with the shift s = +length for cells reached past the low end, -length past the
+        high end. Along a periodic x axis a row is at most two contiguous ranges: the cells inside, and those past
+        one end."""
+        ci = self._cell_around(xi)
         for row in ti.grouped(ti.ndrange(*([(-self.reach, self.reach + 1)] * (self.dim - 1)))):
             c = ci
             inside = True
+            xs = xi
             for d in ti.static(range(1, self.dim)):
                 c[d] = ci[d] + row[d - 1]
                 if ti.static(self.periodic[d]):
+                    xs[d] = xi[d] + self._image(c[d], d)
                     c[d] = (c[d] + self.ncell[d]) % self.ncell[d]
                 elif c[d] < 0 or c[d] >= self.ncell[d]:
                     inside = False
             if inside:
-                wraps = False
-                if ti.static(self.periodic[0]):
-                    wraps = ci[0] < self.reach or ci[0] >= self.ncell[0] - self.reach
-                if wraps:  # the row's cells at both ends of a periodic x axis, one by one
-                    for off in range(-self.reach, self.reach + 1):
-                        c[0] = (ci[0] + off + self.ncell[0]) % self.ncell[0]
-                        k = self.cell_index(c)
-                        self._scan(i, xi, pos, self.cell_start[k], self.cell_start[k + 1], body, acc)
-                else:
-                    c[0] = ti.max(ci[0] - self.reach, 0)
-                    first = self.cell_start[self.cell_index(c)]
-                    c[0] = ti.min(ci[0] + self.reach, self.ncell[0] - 1)
-                    self._scan(i, xi, pos, first, self.cell_start[self.cell_index(c) + 1], body, acc)
+                a, b = ci[0] - self.reach, ci[0] + self.reach  # the row's cells along x, unwrapped
+                self._scan_cells(i, xs, pos, c, ti.max(a, 0), ti.min(b, self.ncell[0] - 1), body, acc)
+                if ti.static(self.periodic[0]):  # the cells past either end, from the other end
+                    if a < 0:
+                        xs[0] = xi[0] + self.length[0]
+                        self._scan_cells(i, xs, pos, c, a + self.ncell[0], self.ncell[0] - 1, body, acc)
+                    elif b >= self.ncell[0]:
+                        xs[0] = xi[0] - self.length[0]
+                        self._scan_cells(i, xs, pos, c, 0, b - self.ncell[0], body, acc)
+
+    @ti.func
+    def _scan_cells(self, i, xs, pos: ti.template(), c, first, last, body: ti.template(), acc: ti.template()):
+        """Scan the cells first..last (along x) of the row of cell c: one contiguous range of particles."""
+        c[0] = first
+        start = self.cell_start[self.cell_index(c)]
+        c[0] = last
+        self._scan(i, xs, pos, start, self.cell_start[self.cell_index(c) + 1], body, acc)
+
+    @ti.func
+    def _cell_around(self, x):
+        """The cell of xi: clamped on a non-periodic axis; on a periodic one -1 or ncell for a point just outside."""
+        c = ti.cast(ti.floor((x - self.lo) / self.cell_size), ti.i32)
+        for d in ti.static(range(self.dim)):
+            if ti.static(not self.periodic[d]):
+                c[d] = ti.min(ti.max(c[d], 0), self.ncell[d] - 1)
+        return c
+
+    @ti.func
+    def _image(self, raw, d: ti.template()):
+        """The shift along periodic axis d of the image of xi that faces cell ``raw`` (an unwrapped index)."""
+        shift = 0.0
+        if raw < 0:
+            shift = self.length[d]
+        elif raw >= self.ncell[d]:
+            shift = -self.length[d]
+        return shift
 
     @ti.func
     def _scan(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
         for j in range(first, last):
-            dr = self.separation(xi, pos[j])
+            dr = xi - pos[j]
             r2 = dr.norm_sqr()
             if r2 < self.support**2 and j != i:
                 body(i, j, dr, ti.sqrt(r2), acc)

@@ -9,14 +9,15 @@ from .particles import FLUID
 
 @ti.data_oriented
 class Relaxation:
-    def __init__(self, interior, flow, particles, eos, real):
+    def __init__(self, interior, flow, particles, eos, real, wrap):
+        """``wrap``: a position brought back into the periodic box (the midpoint positions are not wrapped)."""
         self.lo, self.hi = map(float, interior)
-        self.flow, self.p, self.eos, self.real = flow, particles, eos, real
+        self.flow, self.p, self.eos, self.real, self.wrap = flow, particles, eos, real, wrap
         self.energy = ti.field(real, ())  # the energy put in by the resets of this step
 
     @ti.func
     def _outside(self, i):
-        x = self.p.pos[i][0]
+        x = self.wrap(self.p.pos[i])[0]
         return self.p.kind[i] == FLUID and (x < self.lo or x > self.hi)
 
     @ti.func
@@ -25,7 +26,7 @@ class Relaxation:
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
             if self._outside(i):
-                old, new = self.p.vel[i], self.flow.velocity(self.p.pos[i], t)
+                old, new = self.p.vel[i], self.flow.velocity(self.wrap(self.p.pos[i]), t)
                 self.p.vel[i] = new
                 self.energy[None] += ti.cast(0.5 * self.p.mass[i] * (new.norm_sqr() - old.norm_sqr()), self.real)
 
@@ -36,7 +37,7 @@ class Relaxation:
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
             if self._outside(i):
-                old, new = self.p.rho[i], self.flow.density(self.p.pos[i])
+                old, new = self.p.rho[i], self.flow.density(self.wrap(self.p.pos[i]))
                 self.p.rho[i] = new
                 if ti.static(stored):
                     m = ti.cast(self.p.mass[i], self.real)

@@ -149,7 +149,7 @@ class Solver:
         if self.has_body_force:  # the work of the body force field, sum_a m_a v_a . f(x_a, t)
             self.body_power = ti.field(real, ())
             self.running["body_work"] = Running(real, not has_f64)
-        self.relaxation = Relaxation(cfg.relaxation.interior, self.body, self.p, self.eos, real) \
+        self.relaxation = Relaxation(cfg.relaxation.interior, self.body, self.p, self.eos, real, self.grid.wrap) \
             if physics.has("relaxation") else None
         self.has_relaxation = self.relaxation is not None
         if self.has_relaxation:  # the energy the buffer zones put in
@@ -391,14 +391,15 @@ class Solver:
     @ti.func
     def _half_drift(self):
         """v^(n+1/2) = v^n + dt/2 a^n, x^(n+1/2) = x^n + dt/2 v^(n+1/2), and rho^(n+1/2) predicted with the last
-        step's rate, rho^n + dt/2 drho^(n-1/2) (an O(dt^2) error, so the midpoint rule below stays second order)."""
+        step's rate, rho^n + dt/2 drho^(n-1/2) (an O(dt^2) error, so the midpoint rule below stays second order).
+        x^(n+1/2) is not wrapped on a periodic axis: the density pass scans the cell lists of x^n around it."""
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
             if self.p.kind[i] == FLUID:
                 dt = self.dt_step[None]
                 v = self.p.vel[i] + 0.5 * dt * self.p.acc[i]
                 self.p.vel[i] = v
-                self.p.pos[i] = self.grid.wrap(self.p.pos[i] + 0.5 * dt * v)
+                self.p.pos[i] += 0.5 * dt * v
                 self.rho_start[i] = self.p.rho[i]
                 self.p.rho[i] += 0.5 * dt * self.p.drho[i]
             self.p.inv_rho[i] = 1.0 / self.p.rho[i]  # for the density pass

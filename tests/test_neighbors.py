@@ -96,20 +96,23 @@ def test_sort_groups_cells_and_is_deterministic(taichi_cpu):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-def test_lists_hold_after_moves_within_the_margin(taichi_cpu, dim):
+@pytest.mark.parametrize("periodic", ["x", "all"])
+def test_lists_hold_after_moves_within_the_margin(taichi_cpu, dim, periodic):
     # the density pass at x^(n+1/2) searches the lists of x^n: a particle that moved up to the margin since the
-    # sort is still found by every neighbour within the support (moves of 3 margins lose pairs)
+    # sort is still found by every neighbour within the support (moves of 3 margins lose pairs). The moved
+    # positions are not wrapped: on a periodic axis a particle may lie up to the margin outside the box.
     rng = np.random.default_rng(11 + dim)
     n, support = (900, 0.13) if dim == 2 else (1500, 0.2)
     lo, hi = np.zeros(dim), np.array([1.0, 0.8, 0.6][:dim])
-    flags = [True] + [False] * (dim - 1)
-    x = lo + 0.05 + rng.random((n, dim)) * (hi - lo - 0.1)
+    flags = [True] * dim if periodic == "all" else [True] + [False] * (dim - 1)
+    inset = np.where(flags, 0.0, 0.05)  # particles stay off the closed sides
+    x = lo + inset + rng.random((n, dim)) * (hi - lo - 2 * inset)
     grid = CellGrid(n, dim, lo, hi, flags, support, 0.1 * support)
     step = rng.normal(size=(n, dim))
     moved = x + 0.999 * grid.margin * step / np.linalg.norm(step, axis=1, keepdims=True)
-    moved[:, 0] = lo[0] + (moved[:, 0] - lo[0]) % (hi[0] - lo[0])
+    outside = np.any((moved < lo) | (moved >= hi), axis=1)
     found, _, _ = cell_list_neighbors(x, lo, hi, flags, support, 0.1 * support, moved)
-    assert grid.margin >= 0.1 * support
+    assert grid.margin >= 0.1 * support and outside.sum() > 5  # some particles sit across a periodic side
     assert found == brute_force(moved, lo, hi, flags, support)
 
 
