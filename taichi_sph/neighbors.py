@@ -44,8 +44,8 @@ class CellGrid:
         """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
         sort is still found by every neighbour within the support. ``buffer_spacing``: the lattice's dx, which
         sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none;
-        ``real``: the positions' float type (the buffer keeps each neighbour's distance)."""
-        self.dim, self.n = dim, n_particles
+        ``real``: the positions' float type (of the periodic images' shifts and the distances a buffer keeps)."""
+        self.dim, self.n, self.real = dim, n_particles, real
         self.serial = n_particles < SERIAL_BELOW  # the sort's loops run serially (see particles.SERIAL_BELOW)
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
@@ -231,8 +231,8 @@ class CellGrid:
             for d in ti.static(range(1, self.dim)):
                 c[d] = ci[d] + row[d - 1]
                 if ti.static(self.periodic[d]):
-                    xs[d] = xi[d] + self._image(c[d], d)
-                    c[d] = (c[d] + self.ncell[d]) % self.ncell[d]
+                    c[d], shift = self._wrapped(c[d], d)
+                    xs[d] = xi[d] + shift
                 elif c[d] < 0 or c[d] >= self.ncell[d]:
                     inside = False
             if inside:
@@ -264,14 +264,15 @@ class CellGrid:
         return c
 
     @ti.func
-    def _image(self, raw, d: ti.template()):
-        """The shift along periodic axis d of the image of xi that faces cell ``raw`` (an unwrapped index)."""
-        shift = 0.0
+    def _wrapped(self, raw, d: ti.template()):
+        """The cell that an unwrapped index ``raw`` along periodic axis d stands for, and the shift of the image of
+        xi that faces it (a branch, not an integer modulo: a row's set-up is on the scan's critical path)."""
+        cell, shift = raw, ti.cast(0.0, self.real)
         if raw < 0:
-            shift = self.length[d]
+            cell, shift = raw + self.ncell[d], self.length[d]
         elif raw >= self.ncell[d]:
-            shift = -self.length[d]
-        return shift
+            cell, shift = raw - self.ncell[d], -self.length[d]
+        return cell, shift
 
     @ti.func
     def _scan(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
