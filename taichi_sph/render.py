@@ -174,8 +174,11 @@ class FrameRenderer:
                 job.result()
 
     def _write(self, columns: np.ndarray, path: Path, field: str, unit: str, value_range, t: float) -> None:
-        rgb = np.clip(columns[:, ::-1, :3], 0.0, 1.0).transpose(1, 0, 2)
-        image = Image.fromarray((rgb * 255.0 + 0.5).astype(np.uint8))
+        rows = columns[:, :, :3].transpose(1, 0, 2)[::-1]  # a view: [y from the top, x, rgb]
+        scaled = np.empty(rows.shape, np.float32)  # one contiguous buffer for the arithmetic
+        np.multiply(rows, 255.0, out=scaled)
+        np.clip(scaled, 0.0, 255.0, out=scaled)
+        image = Image.fromarray((scaled + 0.5).astype(np.uint8))
         self._caption(ImageDraw.Draw(image), field, unit, value_range, t)
         image.save(path, compress_level=1)
 
