@@ -363,7 +363,8 @@ class Solver:
     @ti.func
     def _per_particle_factors(self):
         """1 / rho (and p / rho^2) of every particle, once, for the pair terms of the next pass."""
-        for i in self.p.rho:
+        ti.loop_config(serialize=self.p.serial)
+        for i in range(self.p.n):
             inv_rho = 1.0 / self.p.rho[i]
             self.p.inv_rho[i] = inv_rho
             if ti.static(not self.conjugate_pressure):
