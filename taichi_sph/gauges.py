@@ -30,7 +30,11 @@ class Gauges:
         dtype = solver.p.dtype
         self.points = ti.Vector.field(solver.dim, dtype, len(points))
         self.sums = ti.Vector.field(3, dtype, len(points))  # sum p W V (fluid), sum W V (fluid), sum W V (walls)
-        self.points.from_numpy(np.asarray(points, solver.p.real))
+        lo, hi = solver.domain
+        periodic = np.asarray(solver.grid.periodic)
+        points = np.asarray(points, float)
+        points[:, periodic] = (lo + (points - lo) % (hi - lo))[:, periodic]  # the scan wants them in the box
+        self.points.from_numpy(points.astype(solver.p.real))
 
     @ti.func
     def _pair(self, i, j, dr, r, acc: ti.template()):

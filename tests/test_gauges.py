@@ -87,3 +87,12 @@ def test_wall_impact_reaches_the_wall_with_the_experiment(tmp_path):
     t_exp, p_exp = buchner("buchner_2002_P1", "trixi")
     expected = np.mean(p_exp[(t_exp >= 3.0) & (t_exp <= 5.0)])
     assert abs(np.nanmean(p[window]) - expected) < 0.2 * expected
+
+
+def test_a_gauge_outside_a_periodic_box_reads_its_image_inside(tmp_path):
+    points = "[{name: a, position: [0.3, 0.4]}, {name: b, position: [2.3, 0.4]}, {name: c, position: [0.3, -1.6]}]"
+    result = run_case("taylor_green", tmp_path, "params.nx=20", "time.end=0.05", f"probes.pressure={points}", *QUIET)
+    p = read_csv(result.folder / "pressure.csv")
+    assert np.ptp(p["a"]) > 0  # the point sees a varying pressure
+    np.testing.assert_allclose(p["b"], p["a"], rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(p["c"], p["a"], rtol=1e-5, atol=1e-6)
