@@ -202,11 +202,8 @@ class Solver:
         self.state.put(scene.state())
         if self.has_fixed_dt:
             self.dt_fixed[None] = tc.dt
-        # the rates of the loaded state: two steps with dt = 0 (the first builds the cell lists and the
-        # renormalised density gradient that the second one's density passes read); no kernel of its own to compile
         self.stop_at(0.0)
-        self._step()
-        self._step()
+        self._rates()
         self.stop_at(1e30)  # no limit
 
     def _walls(self, cfg):
@@ -512,6 +509,20 @@ class Solver:
             self._phase(k)
             ti.sync()
             self.profile[part] = self.profile.get(part, 0.0) + time.perf_counter() - start
+
+    def _rates(self) -> None:
+        """The rates of the loaded state: two steps with dt = 0, as t_stop is at or before t (the first builds the
+        cell lists and the renormalised density gradient that the second one's density pass reads); no kernel of
+        its own to compile."""
+        self._step()
+        self._step()
+
+    def rates(self) -> None:
+        """acc and drho of the state as it stands (after ``state.put``, say); t and the state do not move."""
+        t_stop = self.t_stop[None]
+        self.stop_at(self.clock().t)
+        self._rates()
+        self.stop_at(t_stop)
 
     def stop_at(self, t: float) -> None:
         """No step goes past t (the last one lands on it)."""

@@ -60,13 +60,27 @@ def viscous_acceleration(cfg, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray 
     """The acceleration of every particle, with positions and effective viscosities, for particles at ``pos``
     moving with ``vel`` (rho = rho0 unless given: then the pressure force vanishes). Also returns the dissipation
     power."""
+    solver = _solver(cfg, pos, vel, rho)
+    return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective, float(solver.power[None])
+
+
+def _solver(cfg, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray | None):
+    """A solver of the particles, with their rates."""
     init_taichi(cfg)
     scene = build(cfg)
     scene.pos, scene.vel = pos, vel
     if rho is not None:
         scene.rho, scene.mass = rho, rho * cfg.dx**cfg.dim
-    solver = Solver(cfg, scene)
-    return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective, float(solver.power[None])
+    return Solver(cfg, scene)
+
+
+def at_rest(solver) -> np.ndarray:
+    """The acceleration of the solver's particles with their velocities set to 0 (the pressure force alone)."""
+    state = solver.arrays()
+    state["vel"][:] = 0.0
+    solver.state.put(state)
+    solver.rates()
+    return solver.p.acc.to_numpy()
 
 
 def wave_of(viscosity: dict, amplitude: float | None) -> float:
@@ -86,15 +100,14 @@ def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb
         x = np.mod(x + perturb * cfg.dx * np.random.default_rng(seed).uniform(-1, 1, x.shape), 1.0)
     v, _, _ = wave_field(x)
     rho = density_wave(x, cfg.fluid.rho0, wave)
-    pos, acc, eff, _ = viscous_acceleration(cfg, x, v, rho)
-    if wave:  # less the pressure force of the density wave: the acceleration at rest
-        acc = acc - viscous_acceleration(cfg, x, 0.0 * v, rho)[1]
+    solver = _solver(cfg, x, v, rho)
+    pos, acc, eff = solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective
+    if wave:  # less the pressure force of the density wave: the same particles' acceleration at rest
+        acc = acc - at_rest(solver)
     _, lap, grad_div = wave_field(pos)
     rho_i = cfg.fluid.rho0 if eff.kinematic else density_wave(pos, cfg.fluid.rho0, wave)[:, None]
     exact = (eff.mu * lap + (eff.mu + eff.lam) * grad_div) / rho_i
     return cfg.h, float(np.sqrt(np.mean(np.sum((acc - exact) ** 2, axis=1)) / np.mean(np.sum(exact**2, axis=1))))
-
-
 
 
 def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: float = 0.0,
