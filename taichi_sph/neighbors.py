@@ -237,18 +237,20 @@ class CellGrid:
                     inside = False
             if inside:
                 a, b = ci[0] - self.reach, ci[0] + self.reach  # the row's cells along x, unwrapped
-                self._scan_cells(i, xs, pos, c, ti.max(a, 0), ti.min(b, self.ncell[0] - 1), body, acc)
-                if ti.static(self.periodic[0]):  # the cells past either end, from the other end
-                    if a < 0:
-                        xs[0] = xi[0] + self.length[0]
-                        self._scan_cells(i, xs, pos, c, a + self.ncell[0], self.ncell[0] - 1, body, acc)
-                    elif b >= self.ncell[0]:
-                        xs[0] = xi[0] - self.length[0]
-                        self._scan_cells(i, xs, pos, c, 0, b - self.ncell[0], body, acc)
+                first, last = ti.max(a, 0), ti.min(b, self.ncell[0] - 1)
+                for part in range(2 if ti.static(self.periodic[0]) else 1):  # a runtime loop: one copy of body
+                    if part == 1:  # the cells past either end of a periodic x axis, from the other end
+                        first, last = 1, 0  # none
+                        if a < 0:
+                            first, last, xs[0] = a + self.ncell[0], self.ncell[0] - 1, xi[0] + self.length[0]
+                        elif b >= self.ncell[0]:
+                            first, last, xs[0] = 0, b - self.ncell[0], xi[0] - self.length[0]
+                    self._scan_cells(i, xs, pos, c, first, last, body, acc)
 
     @ti.func
     def _scan_cells(self, i, xs, pos: ti.template(), c, first, last, body: ti.template(), acc: ti.template()):
-        """Scan the cells first..last (along x) of the row of cell c: one contiguous range of particles."""
+        """Scan the cells first..last (along x) of the row of cell c: one contiguous range of particles (none
+        where last = first - 1)."""
         c[0] = first
         start = self.cell_start[self.cell_index(c)]
         c[0] = last
