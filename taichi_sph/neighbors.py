@@ -106,7 +106,7 @@ class CellGrid:
 
     @ti.func
     def separation(self, xi, xj):
-        """r_ij = x_i - x_j, minimum image on periodic axes."""
+        """r_ij = x_i - x_j, minimum image on periodic axes (a body run apart from the scan, on sorted positions)."""
         dr = xi - xj
         for d in ti.static(range(self.dim)):
             if ti.static(self.periodic[d]):  # both inside the box: |dr| < length
