@@ -83,10 +83,13 @@ class CellGrid:
 
     # ------------------------------------------------------------ cells
     @ti.func
-    def cell_coord(self, x):
+    def cell_coord(self, x, in_box: ti.template()):
+        """The cell of x, clamped to the grid; with ``in_box`` False a periodic axis is not clamped (-1 or ncell
+        for a point just outside the box, which a scan wraps)."""
         c = ti.cast(ti.floor((x - self.lo) / self.cell_size), ti.i32)
         for d in ti.static(range(self.dim)):
-            c[d] = ti.min(ti.max(c[d], 0), self.ncell[d] - 1)
+            if ti.static(in_box or not self.periodic[d]):
+                c[d] = ti.min(ti.max(c[d], 0), self.ncell[d] - 1)
         return c
 
     @ti.func
@@ -128,7 +131,7 @@ class CellGrid:
                 if ti.static(not self.periodic[d]):
                     if not (x[d] >= self.lo[d] and x[d] < self.lo[d] + self.length[d]):
                         ti.atomic_max(self.escaped[None], i)
-            c = self.cell_index(self.cell_coord(x))
+            c = self.cell_index(self.cell_coord(x, True))  # wrapped: inside but for round-off
             self.cell_of[i] = c
             self.slot[i] = ti.atomic_add(self.cell_count[c], 1)
 
@@ -223,7 +226,7 @@ class CellGrid:
         and r_ij = (xi + s) - x_j, with the shift s = +length for cells reached past the low end, -length past the
         high end. Along a periodic x axis a row is at most two contiguous ranges: the cells inside, and those past
         one end."""
-        ci = self._cell_around(xi)
+        ci = self.cell_coord(xi, False)
         for row in ti.grouped(ti.ndrange(*([(-self.reach, self.reach + 1)] * (self.dim - 1)))):
             c = ci
             inside = True
@@ -255,15 +258,6 @@ class CellGrid:
         start = self.cell_start[self.cell_index(c)]
         c[0] = last
         self._scan(i, xs, pos, start, self.cell_start[self.cell_index(c) + 1], body, acc)
-
-    @ti.func
-    def _cell_around(self, x):
-        """The cell of xi: clamped on a non-periodic axis; on a periodic one -1 or ncell for a point just outside."""
-        c = ti.cast(ti.floor((x - self.lo) / self.cell_size), ti.i32)
-        for d in ti.static(range(self.dim)):
-            if ti.static(not self.periodic[d]):
-                c[d] = ti.min(ti.max(c[d], 0), self.ncell[d] - 1)
-        return c
 
     @ti.func
     def _wrapped(self, raw, d: ti.template()):
