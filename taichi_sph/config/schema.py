@@ -176,7 +176,8 @@ class ChannelDecayProbe:
 @dataclass
 class PressureGauge:
     name: A[str, "its column in pressure.csv"]
-    position: A[list[float], "the point (m); a wall gauge sits half a dx to one h off the wall surface"]
+    position: A[list[float], "the point (m; on a periodic axis, its image in the box); a wall gauge sits half a "
+                             "dx to one h off the wall surface"]
     reference: A[Optional[Literal["buchner_2002_P1", "buchner_2002_P2"]], "score against a Buchner 2002 sensor: "
                  "p / (rho0 g H) against t sqrt(g / H), H the height of the fluid"] = None
 
