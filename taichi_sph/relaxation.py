@@ -16,17 +16,18 @@ class Relaxation:
         self.energy = ti.field(real, ())  # the energy put in by the resets of this step
 
     @ti.func
-    def _outside(self, i):
-        x = self.wrap(self.p.pos[i])[0]
-        return self.p.kind[i] == FLUID and (x < self.lo or x > self.hi)
+    def _outside(self, i, x):
+        """Fluid particle i at x (its position brought into the box) is in a buffer zone."""
+        return self.p.kind[i] == FLUID and (x[0] < self.lo or x[0] > self.hi)
 
     @ti.func
     def velocity(self, t):
         """v = the exact v(x, t) in the buffers; sums the kinetic energy it puts in."""
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
-            if self._outside(i):
-                old, new = self.p.vel[i], self.flow.velocity(self.wrap(self.p.pos[i]), t)
+            x = self.wrap(self.p.pos[i])
+            if self._outside(i, x):
+                old, new = self.p.vel[i], self.flow.velocity(x, t)
                 self.p.vel[i] = new
                 self.energy[None] += ti.cast(0.5 * self.p.mass[i] * (new.norm_sqr() - old.norm_sqr()), self.real)
 
@@ -36,8 +37,9 @@ class Relaxation:
         state (``stored``), not a midpoint prediction."""
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
-            if self._outside(i):
-                old, new = self.p.rho[i], self.flow.density(self.wrap(self.p.pos[i]))
+            x = self.wrap(self.p.pos[i])
+            if self._outside(i, x):
+                old, new = self.p.rho[i], self.flow.density(x)
                 self.p.rho[i] = new
                 if ti.static(stored):
                     m = ti.cast(self.p.mass[i], self.real)

@@ -74,7 +74,7 @@ def _solver(cfg, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray | None):
     return Solver(cfg, scene)
 
 
-def at_rest(solver) -> np.ndarray:
+def _at_rest(solver) -> np.ndarray:
     """The acceleration of the solver's particles with their velocities set to 0 (the pressure force alone)."""
     state = solver.arrays()
     state["vel"][:] = 0.0
@@ -103,7 +103,7 @@ def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb
     solver = _solver(cfg, x, v, rho)
     pos, acc, eff = solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective
     if wave:  # less the pressure force of the density wave: the same particles' acceleration at rest
-        acc = acc - at_rest(solver)
+        acc = acc - _at_rest(solver)
     _, lap, grad_div = wave_field(pos)
     rho_i = cfg.fluid.rho0 if eff.kinematic else density_wave(pos, cfg.fluid.rho0, wave)[:, None]
     exact = (eff.mu * lap + (eff.mu + eff.lam) * grad_div) / rho_i
