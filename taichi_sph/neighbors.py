@@ -6,9 +6,11 @@ support wide scan 144 dx^2: every candidate costs a distance test, and in the ve
 body). On a periodic axis the cell index wraps, and the pair distance is taken from the image of the particle that
 faces the wrapped cells (chosen per row of cells, so the scan itself has no branch on it).
 The order inside a cell follows the previous particle order, so the sort (and every sum after it) is deterministic.
+With the particles' kinds, fluid and wall particles are listed apart (the wall lists follow the fluid ones), and a
+pair body may be a pair (fluid body, wall body): each runs over its own lists, with no test of the neighbour's kind.
 On the CPU a heavy pair body can run apart from the scan (``for_each_neighbor_buffered``): the scan only keeps the
-indices and distances of the neighbours, in a buffer on the stack, and the body then runs over them in the same
-order.
+indices and distances of the neighbours, in a buffer on the stack (fluid ones from its front, wall ones from its
+back), and the bodies then run over them in the same order.
 """
 import math
 
@@ -16,7 +18,7 @@ import numpy as np
 import taichi as ti
 from taichi.lang import impl
 
-from .particles import SERIAL_BELOW
+from .particles import FLUID, SERIAL_BELOW
 
 SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 REACH = 2  # cells per support radius: a particle's neighbours lie within REACH cells of its own
@@ -37,15 +39,22 @@ def min_periodic_length(support: float, skin: float) -> float:
     return (2 * REACH + 1) * (support + skin) / REACH
 
 
+def _given(bodies) -> list:
+    """The kinds (0: fluid, 1: walls) that a pair (fluid body, wall body) has a body for."""
+    return [kind for kind, body in enumerate(bodies) if body is not None]
+
+
 @ti.data_oriented
 class CellGrid:
     def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float, skin: float = 0.0,
-                 buffer_spacing: float = 0.0, real=ti.f32):
+                 buffer_spacing: float = 0.0, real=ti.f32, kind=None):
         """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
         sort is still found by every neighbour within the support. ``buffer_spacing``: the lattice's dx, which
         sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none;
-        ``real``: the positions' float type (of the periodic images' shifts and the distances a buffer keeps)."""
-        self.dim, self.n, self.real = dim, n_particles, real
+        ``real``: the positions' float type (of the periodic images' shifts and the distances a buffer keeps);
+        ``kind``: the particles' kinds, to list fluid (FLUID) and wall particles apart, or None."""
+        self.dim, self.n, self.real, self.kind = dim, n_particles, real, kind
+        self.split = kind is not None
         self.serial = n_particles < SERIAL_BELOW  # the sort's loops run serially (see particles.SERIAL_BELOW)
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
@@ -58,27 +67,30 @@ class CellGrid:
                                  f"{min_periodic_length(support, skin):g}")
         self.ncell = tuple(ncell)
         self.num_cells = int(np.prod(ncell))
+        self.num_lists = self.num_cells * (2 if self.split else 1)  # fluid lists, then wall lists
         self.lo = ti.Vector(list(map(float, lo)))
         self.length = ti.Vector(list(map(float, length)))
         self.cell_size = ti.Vector([length[d] / ncell[d] for d in range(dim)])
         self.margin = min(self.reach * length[d] / ncell[d] for d in range(dim)) - support
-        self.chunk = max(1, int(math.sqrt(self.num_cells)))
-        self.num_chunks = (self.num_cells + self.chunk - 1) // self.chunk
+        self.chunk = max(1, int(math.sqrt(self.num_lists)))
+        self.num_chunks = (self.num_lists + self.chunk - 1) // self.chunk
 
-        self.cell_count = ti.field(ti.i32, self.num_cells)
-        self.cell_start = ti.field(ti.i32, self.num_cells + 1)
+        self.cell_count = ti.field(ti.i32, self.num_lists)
+        self.cell_start = ti.field(ti.i32, self.num_lists + 1)
         self.chunk_start = ti.field(ti.i32, self.num_chunks)
-        self.cell_of = ti.field(ti.i32, n_particles)
+        self.cell_of = ti.field(ti.i32, n_particles)  # the list of each particle
         self.slot = ti.field(ti.i32, n_particles)
         self.order = ti.field(ti.i32, n_particles)  # order[new index] = old index
         self.escaped = ti.field(ti.i32, ())  # first particle found outside a non-periodic side, or -1
         ball = math.pi if dim == 2 else 4.0 * math.pi / 3.0
         lattice = ball * (support / buffer_spacing)**dim if buffer_spacing else 0.0  # neighbours on a lattice
         self.capacity = int(2.0 * lattice) + 16
-        self.buffered = bool(buffer_spacing) and self.capacity <= BUFFER_MAX and impl.current_cfg().arch == ti.cpu
+        self.buffered = self.split and bool(buffer_spacing) and self.capacity <= BUFFER_MAX and \
+            impl.current_cfg().arch == ti.cpu
         if self.buffered:
             self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32),
-                                          r=ti.types.vector(self.capacity, real), count=ti.i32)
+                                          r=ti.types.vector(self.capacity, real), fluid=ti.i32, walls=ti.i32,
+                                          beyond=ti.i32)
             self.crowded = ti.field(ti.i32, ())  # the most neighbours a particle had beyond the buffer, else 0
 
     # ------------------------------------------------------------ cells
@@ -132,6 +144,9 @@ class CellGrid:
                     if not (x[d] >= self.lo[d] and x[d] < self.lo[d] + self.length[d]):
                         ti.atomic_max(self.escaped[None], i)
             c = self.cell_index(self.cell_coord(x, True))  # wrapped: inside but for round-off
+            if ti.static(self.split):
+                if self.kind[i] != FLUID:
+                    c += self.num_cells
             self.cell_of[i] = c
             self.slot[i] = ti.atomic_add(self.cell_count[c], 1)
 
@@ -141,19 +156,19 @@ class CellGrid:
         ti.loop_config(serialize=self.serial)
         for b in range(self.num_chunks):
             s = 0
-            for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_cells)):
+            for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_lists)):
                 s += self.cell_count[c]
             self.chunk_start[b] = s
-        self.cell_start[self.num_cells] = 0  # running total
+        self.cell_start[self.num_lists] = 0  # running total
         ti.loop_config(serialize=True)
         for b in range(self.num_chunks):
-            total = self.cell_start[self.num_cells]
-            self.cell_start[self.num_cells] = total + self.chunk_start[b]
+            total = self.cell_start[self.num_lists]
+            self.cell_start[self.num_lists] = total + self.chunk_start[b]
             self.chunk_start[b] = total
         ti.loop_config(serialize=self.serial)
         for b in range(self.num_chunks):
             s = self.chunk_start[b]
-            for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_cells)):
+            for c in range(b * self.chunk, ti.min((b + 1) * self.chunk, self.num_lists)):
                 self.cell_start[c] = s
                 s += self.cell_count[c]
 
@@ -163,7 +178,7 @@ class CellGrid:
         for i in range(self.n):
             self.order[self.cell_start[self.cell_of[i]] + self.slot[i]] = i
         ti.loop_config(serialize=self.serial)
-        for c in range(self.num_cells):  # insertion sort by old index: a deterministic order inside each cell
+        for c in range(self.num_lists):  # insertion sort by old index: a deterministic order inside each cell
             a, b = self.cell_start[c], self.cell_start[c + 1]
             for k in range(a + 1, b):
                 key = self.order[k]
@@ -185,7 +200,8 @@ class CellGrid:
     # ------------------------------------------------------------ pair loop
     @ti.func
     def for_each_neighbor(self, i, pos: ti.template(), body: ti.template(), acc: ti.template()):
-        """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell).
+        """Call ``body(i, j, r_ij, |r_ij|, acc)`` for every j != i with |r_ij| < support (particles sorted by cell);
+        on a grid that lists the kinds apart, ``body`` may be (fluid body, wall body), either of them None for none.
 
         Cells are numbered x fastest, so the 2 reach + 1 cells of a row are one contiguous range of particles
         ((2 reach + 1)^(n-1) ranges per particle) except where a periodic x axis wraps. The loops are runtime loops
@@ -194,29 +210,43 @@ class CellGrid:
         self.around(i, pos[i], pos, body, acc)
 
     @ti.func
-    def for_each_neighbor_buffered(self, i, pos: ti.template(), body: ti.template(), acc: ti.template()):
-        """``for_each_neighbor``, with the scan apart from ``body`` where the grid keeps a buffer: a body that
-        branches (on wall neighbours, the force pass) keeps LLVM from vectorising the scan loop around it. A
-        particle with more neighbours than the buffer holds (the fluid compressed twice over: a blow-up) raises
-        ``crowded``."""
+    def for_each_neighbor_buffered(self, i, pos: ti.template(), bodies: ti.template(), acc: ti.template()):
+        """``for_each_neighbor`` of ``bodies`` ((fluid body, wall body) on a grid that lists the kinds apart, else a
+        body), with the scan apart from them where the grid keeps a buffer: a heavy body keeps LLVM from
+        vectorising the scan loop around it. A particle with more neighbours than the buffer holds (the fluid
+        compressed twice over: a blow-up) raises ``crowded``."""
         if ti.static(self.buffered):
-            kept = self.Buffer(count=0)
-            self.around(i, pos[i], pos, self._keep, kept)
-            if kept.count > self.capacity:
-                ti.atomic_max(self.crowded[None], kept.count)
+            kept = self.Buffer(fluid=0, walls=0, beyond=0)
+            self.around(i, pos[i], pos, (self._keep_fluid, self._keep_wall), kept)
+            if kept.beyond > 0:
+                ti.atomic_max(self.crowded[None], kept.fluid + kept.walls + kept.beyond)
             xi = pos[i]
-            for k in range(ti.min(kept.count, self.capacity)):
+            for k in range(kept.fluid):
                 j = kept.j[k]
-                body(i, j, self.separation(xi, pos[j]), kept.r[k], acc)
+                bodies[0](i, j, self.separation(xi, pos[j]), kept.r[k], acc)
+            for k in range(self.capacity - kept.walls, self.capacity):
+                j = kept.j[k]
+                bodies[1](i, j, self.separation(xi, pos[j]), kept.r[k], acc)
         else:
-            self.around(i, pos[i], pos, body, acc)
+            self.around(i, pos[i], pos, bodies, acc)
 
     @ti.func
-    def _keep(self, i, j, dr, r, kept: ti.template()):
-        if kept.count < self.capacity:
-            kept.j[kept.count] = j
-            kept.r[kept.count] = r
-        kept.count += 1
+    def _keep_fluid(self, i, j, dr, r, kept: ti.template()):
+        if kept.fluid + kept.walls < self.capacity:
+            kept.j[kept.fluid] = j
+            kept.r[kept.fluid] = r
+            kept.fluid += 1
+        else:
+            kept.beyond += 1
+
+    @ti.func
+    def _keep_wall(self, i, j, dr, r, kept: ti.template()):
+        if kept.fluid + kept.walls < self.capacity:
+            kept.walls += 1
+            kept.j[self.capacity - kept.walls] = j
+            kept.r[self.capacity - kept.walls] = r
+        else:
+            kept.beyond += 1
 
     @ti.func
     def around(self, i, xi, pos: ti.template(), body: ti.template(), acc: ti.template()):
@@ -253,11 +283,20 @@ class CellGrid:
     @ti.func
     def _scan_cells(self, i, xs, pos: ti.template(), c, first, last, body: ti.template(), acc: ti.template()):
         """Scan the cells first..last (along x) of the row of cell c: one contiguous range of particles (none
-        where last = first - 1)."""
+        where last = first - 1) in each kind's lists."""
         c[0] = first
-        start = self.cell_start[self.cell_index(c)]
+        start = self.cell_index(c)
         c[0] = last
-        self._scan(i, xs, pos, start, self.cell_start[self.cell_index(c) + 1], body, acc)
+        end = self.cell_index(c) + 1
+        if ti.static(isinstance(body, tuple)):  # (fluid body, wall body)
+            ti.static_assert(self.split, "bodies by kind need a grid that lists the kinds apart")
+            for kind in ti.static(_given(body)):
+                k = kind * self.num_cells
+                self._scan(i, xs, pos, self.cell_start[k + start], self.cell_start[k + end], body[kind], acc)
+        else:
+            for kind in range(self.num_lists // self.num_cells):  # a runtime loop: one copy of body
+                k = kind * self.num_cells
+                self._scan(i, xs, pos, self.cell_start[k + start], self.cell_start[k + end], body, acc)
 
     @ti.func
     def _wrapped(self, raw, d: ti.template()):

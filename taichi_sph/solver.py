@@ -93,9 +93,11 @@ class Solver:
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
-        # the force pass's pair body branches on wall neighbours; with walls its scan runs apart (neighbors.py)
+        # with walls, fluid and wall particles are listed apart (each pair body runs over its own kind), and the
+        # force pass's scan runs apart from its bodies (neighbors.py)
         self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support,
-                             SKIN * cfg.h, cfg.dx if physics.has("walls") else 0.0, dtype)
+                             SKIN * cfg.h, cfg.dx if physics.has("walls") else 0.0, dtype,
+                             self.p.kind if physics.has("walls") else None)
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None
@@ -221,52 +223,70 @@ class Solver:
     # ------------------------------------------------------------ pair terms
     @ti.func
     def _continuity(self, i, j, dr, r, acc: ti.template()):
-        # acc.s: s_i = sum_j V_j v_ij . grad_i W_ij (a wall contributes its prescribed velocity, stored in vel);
-        # acc.D (and acc.m): delta-SPH diffusion
-        vf = self.kernel.F(r) * self.p.mass[j] * self.p.inv_rho[j]  # grad_i W_ij V_j = -r_ij vf
-        acc.s -= vf * (acc.v_i - self.p.vel[j]).dot(dr)
+        """Fluid neighbour j: acc.s, s_i = sum_j V_j v_ij . grad_i W_ij; acc.D (and acc.m): delta-SPH diffusion."""
+        vf = self._divergence(i, j, dr, r, acc)
         if ti.static(self.has_diffusion):
-            if self.p.kind[j] == FLUID:
-                self.diffusion.pair(i, j, dr, vf, acc)
+            self.diffusion.pair(i, j, dr, vf, acc)
+
+    @ti.func
+    def _divergence(self, i, j, dr, r, acc: ti.template()):
+        """Any neighbour j's part of s_i, the whole pair term of a wall neighbour (which contributes its prescribed
+        velocity, stored in vel); returns F(r) V_j (grad_i W_ij V_j = -r_ij F V_j)."""
+        vf = self.kernel.F(r) * self.p.mass[j] * self.p.inv_rho[j]
+        acc.s -= vf * (acc.v_i - self.p.vel[j]).dot(dr)
+        return vf
 
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
+        """The pair terms of fluid neighbour j."""
         f = self.kernel.F(r)  # once per pair: grad_i W_ij = -r_ij f
-        inv_rho_j = self.p.inv_rho[j]
         if ti.static(self.fused_gradient):
-            if self.p.kind[j] == FLUID:
-                self.diffusion.gradient_pair(i, j, dr, f * self.p.mass[j] * inv_rho_j, acc)
+            self.diffusion.gradient_pair(i, j, dr, f * self.p.mass[j] * self.p.inv_rho[j], acc)
+        self._pressure(j, dr, r, f, acc)
+        if ti.static(self.has_viscosity):
+            vij = acc.v_i - self.p.vel[j]
+            for k in ti.static(range(len(self.viscous))):
+                acc.visc += self.viscous[k].pair(i, j, dr, r, f, vij)
+
+    @ti.func
+    def _momentum_wall(self, i, j, dr, r, acc: ti.template()):
+        """The pair terms of wall neighbour j."""
+        f = self.kernel.F(r)
+        self._pressure(j, dr, r, f, acc)
+        if ti.static(self.has_repulsion):
+            self.repulsion.pair(dr, r, acc)
+        if ti.static(self.has_viscosity):
+            a_wall = dr * 0.0
+            if ti.static(self.wall_friction):
+                vij = acc.v_i - self.walls.viscous_velocity(j)
+                for k in ti.static(range(len(self.viscous))):
+                    a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
+            elif ti.static(self.free_slip_dummy):  # free-slip walls: the terms that interact with them
+                vij = acc.v_i - self.walls.viscous_velocity(j)
+                for k in ti.static(range(len(self.viscous))):
+                    if ti.static(self.viscous[k].at_free_slip_walls):
+                        a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
+            acc.visc += a_wall
+            if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
+                acc.wall_viscous_power += a_wall.dot(self.p.vel[j])
+
+    @ti.func
+    def _pressure(self, j, dr, r, f, acc: ti.template()):
+        """The pressure pair term of any neighbour j (and its part of the shifting gradient); f = F(r)."""
+        inv_rho_j = self.p.inv_rho[j]
         grad = -dr * f
         pair = 0.0 * inv_rho_j
         if ti.static(self.conjugate_pressure):
             pair = (acc.p_i + self.eos.pressure(self.p.rho[j])) * acc.inv_rho_i * inv_rho_j
         else:
             pair = acc.p_over_rho2_i + self.p_over_rho2[j]
-        if ti.static(self.has_repulsion):
-            if self.p.kind[j] != FLUID:
-                self.repulsion.pair(dr, r, acc)
         if ti.static(self.has_shifting):
             self.shifting.pair(r, grad, self.p.mass[j] * inv_rho_j, acc)
         acc.a -= self.p.mass[j] * pair * grad
-        if ti.static(self.has_viscosity):
-            if self.p.kind[j] == FLUID:
-                vij = acc.v_i - self.p.vel[j]
-                for k in ti.static(range(len(self.viscous))):
-                    acc.visc += self.viscous[k].pair(i, j, dr, r, f, vij)
-            else:
-                a_wall = dr * 0.0
-                if ti.static(self.wall_friction):
-                    vij = acc.v_i - self.walls.viscous_velocity(j)
-                    for k in ti.static(range(len(self.viscous))):
-                        a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
-                elif ti.static(self.free_slip_dummy):  # free-slip walls: the terms that interact with them
-                    vij = acc.v_i - self.walls.viscous_velocity(j)
-                    for k in ti.static(range(len(self.viscous))):
-                        if ti.static(self.viscous[k].at_free_slip_walls):
-                            a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
-                acc.visc += a_wall
-                if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
-                    acc.wall_viscous_power += a_wall.dot(self.p.vel[j])
+
+    def _by_kind(self, fluid, wall):
+        """A pass's pair body: (fluid body, wall body) where the scene has walls (the grid lists them apart)."""
+        return (fluid, wall) if self.has_walls else fluid
 
     # ------------------------------------------------------------ passes (loops of the calling kernel)
     @ti.func
@@ -283,7 +303,7 @@ class Solver:
         """drho_i (and the bulk term's s_i); returns m_i p_i / rho_i^2 D_i, the power of delta-SPH."""
         rho_i = self.p.rho[i]
         acc = self.Continuity(s=0.0, v_i=self.p.vel[i], rho_i=rho_i)  # the sums start at 0
-        self.grid.for_each_neighbor(i, self.p.pos, self._continuity, acc)
+        self.grid.for_each_neighbor(i, self.p.pos, ti.static(self._by_kind(self._continuity, self._divergence)), acc)
         diffusion = 0.0 * rho_i
         if ti.static(self.has_diffusion):
             diffusion = self.diffusion.total(i, acc)
@@ -323,7 +343,8 @@ class Solver:
                          v_i=self.p.vel[i])  # L, g, phi: 0
         if ti.static(not self.conjugate_pressure):
             acc.p_over_rho2_i = self.p_over_rho2[i]
-        self.grid.for_each_neighbor_buffered(i, self.p.pos, self._momentum, acc)
+        bodies = ti.static(self._by_kind(self._momentum, self._momentum_wall))
+        self.grid.for_each_neighbor_buffered(i, self.p.pos, bodies, acc)
         if ti.static(self.fused_gradient):
             self.diffusion.store_gradient(i, acc)
         if ti.static(self.has_shifting):

@@ -28,13 +28,13 @@ class AdamiWalls:
 
     @ti.func
     def _gather(self, i, j, dr, r, acc: ti.template()):
-        if self.p.kind[j] == FLUID:
-            w = self.kernel.W(r)
-            acc.w += w
-            acc.pw += self.eos.pressure(self.p.rho[j]) * w
-            acc.rw += self.p.rho[j] * w * dr
-            if ti.static(self.has_dummy):
-                acc.vw += self.p.vel[j] * w
+        """Fluid neighbour j's terms (the grid lists fluid and wall particles apart)."""
+        w = self.kernel.W(r)
+        acc.w += w
+        acc.pw += self.eos.pressure(self.p.rho[j]) * w
+        acc.rw += self.p.rho[j] * w * dr
+        if ti.static(self.has_dummy):
+            acc.vw += self.p.vel[j] * w
 
     @ti.func
     def extrapolate(self):
@@ -42,7 +42,7 @@ class AdamiWalls:
             if self.p.kind[i] == WALL:
                 zero = self.p.pos[i] * 0.0
                 acc = self.Sums(w=0.0, pw=0.0, rw=zero, vw=zero)
-                self.grid.for_each_neighbor(i, self.p.pos, self._gather, acc)
+                self.grid.for_each_neighbor(i, self.p.pos, (self._gather, None), acc)
                 rho_w = self.eos.rho0
                 v_w = self.p.vel[i]
                 if acc.w > 0.0:

@@ -48,10 +48,11 @@ def test_dam_break_3d_runs_and_writes_frames(tmp_path):
     "{model: monaghan_gingold, nu: 1.0e-6, bulk: {kappa: 0.01}}",
 ])
 def test_every_viscous_model_runs_the_dam_break_to_the_end(tmp_path, viscosity):
-    # through the impact on the far wall and the run-up (t = 0.5 s, t sqrt(g/a) = 4.1), coarse a/dx = 20, in the
-    # tank with 6a walls (the near-inviscid run-up jets overtop dam_break.yaml's 3a walls)
+    # through the impact on the far wall and the run-up (t = 0.5 s, t sqrt(g/a) = 4.1), coarse a/dx = 20, in a
+    # tank with 8a walls (the near-inviscid run-up jets reach 5.9a by t = 0.45 s and may tip over the 6a walls of
+    # stress_dam_break_alpha.yaml, or into their top corner)
     result = run_case("stress_dam_break_alpha", tmp_path, "params.a_over_dx=20", f"viscosity={viscosity}",
-                      "time.end=0.5", "output.frame_interval=null")
+                      "time.end=0.5", "output.frame_interval=null", "geometry.tank.hi=[4 * a, 8 * a]")
     assert result.metrics["status"] == "ok" and result.metrics["t_end"] == pytest.approx(0.5)
     diag = read_csv(result.folder / "diagnostics.csv")
     assert np.all(diag["dissipated"] >= 0)  # viscous forces only remove energy

@@ -10,18 +10,26 @@ MAX_NEIGHBORS = 256
 
 @ti.data_oriented
 class NeighborLister:
-    """Every particle's neighbours, through ``for_each_neighbor`` or (``buffered``) ``for_each_neighbor_buffered``,
-    where the scan keeps the indices and the body runs after."""
+    """Every particle's neighbours, through ``for_each_neighbor`` with one body ("plain"), a body per kind of
+    neighbour ("by_kind") or a fluid body alone ("fluid"), or through ``for_each_neighbor_buffered`` ("buffered":
+    the scan keeps the indices and the bodies run after); ``seen`` is the kind of the body that saw each neighbour
+    (0 fluid, 1 wall; plain: 0)."""
 
-    def __init__(self, grid: CellGrid, pos, buffered: bool = False):
-        self.grid, self.pos, self.buffered = grid, pos, buffered
+    def __init__(self, grid: CellGrid, pos, mode: str = "plain"):
+        self.grid, self.pos, self.mode = grid, pos, mode
         self.count = ti.field(ti.i32, grid.n)
         self.ids = ti.field(ti.i32, (grid.n, MAX_NEIGHBORS))
+        self.seen = ti.field(ti.i32, (grid.n, MAX_NEIGHBORS))
 
     @ti.func
     def _record(self, i, j, dr, r, acc: ti.template()):
         self.ids[i, acc] = j
         acc += 1
+
+    @ti.func
+    def _record_wall(self, i, j, dr, r, acc: ti.template()):
+        self.seen[i, acc] = 1
+        self._record(i, j, dr, r, acc)
 
     @ti.kernel
     def build(self):
@@ -31,30 +39,42 @@ class NeighborLister:
     def list_all(self):
         for i in self.pos:
             acc = 0
-            if ti.static(self.buffered):
-                self.grid.for_each_neighbor_buffered(i, self.pos, self._record, acc)
+            if ti.static(self.mode == "buffered"):
+                self.grid.for_each_neighbor_buffered(i, self.pos, (self._record, self._record_wall), acc)
+            elif ti.static(self.mode == "by_kind"):
+                self.grid.for_each_neighbor(i, self.pos, (self._record, self._record_wall), acc)
+            elif ti.static(self.mode == "fluid"):
+                self.grid.for_each_neighbor(i, self.pos, (self._record, None), acc)
             else:
                 self.grid.for_each_neighbor(i, self.pos, self._record, acc)
             self.count[i] = acc
 
 
-def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None, buffer_spacing=0.0):
-    """Neighbour sets from the cell lists of x, searched at the positions ``moved`` (default x); with a
-    ``buffer_spacing``, through the buffered traversal."""
+def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None, buffer_spacing=0.0, kinds=None,
+                        mode="plain"):
+    """Neighbour sets from the cell lists of x, searched at the positions ``moved`` (default x), through the
+    lister's ``mode``; with ``kinds`` (0 fluid, 1 wall per particle) the grid lists the kinds apart, and each
+    neighbour must have been seen by the body of its kind (plain: by the one body)."""
     n, dim = x.shape
     pos = ti.Vector.field(dim, ti.f64, n)
     pos.from_numpy(x)
-    grid = CellGrid(n, dim, lo, hi, periodic, support, skin, buffer_spacing, ti.f64)
-    lister = NeighborLister(grid, pos, buffered=bool(buffer_spacing))
+    kind = None
+    if kinds is not None:
+        kind = ti.field(ti.i8, n)
+        kind.from_numpy(kinds.astype(np.int8))
+    grid = CellGrid(n, dim, lo, hi, periodic, support, skin, buffer_spacing, ti.f64, kind)
+    lister = NeighborLister(grid, pos, mode)
     lister.build()
     order = grid.order.to_numpy()
     assert sorted(order) == list(range(n))  # a permutation
     pos.from_numpy((x if moved is None else moved)[order])
     lister.list_all()
-    count, ids = lister.count.to_numpy(), lister.ids.to_numpy()
+    count, ids, seen = lister.count.to_numpy(), lister.ids.to_numpy(), lister.seen.to_numpy()
     sets = [None] * n
     for new in range(n):
         sets[order[new]] = {int(order[j]) for j in ids[new, :count[new]]}
+        if mode != "plain":
+            assert np.array_equal(seen[new, :count[new]], kinds[order[ids[new, :count[new]]]])
     return sets, order, grid
 
 
@@ -122,18 +142,42 @@ def test_periodic_axis_needs_five_cells(taichi_cpu):
     CellGrid(10, 2, [0, 0], [0.25, 1.0], [True, False], 0.1)  # five cells: enough
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("periodic", ["none", "all"])
+def test_lists_by_kind_find_each_neighbour_through_the_body_of_its_kind(taichi_cpu, dim, periodic):
+    """Fluid and wall particles listed apart: one body sees every neighbour, a body per kind sees each neighbour
+    through the body of its kind, and a fluid body alone sees the fluid neighbours only."""
+    rng = np.random.default_rng(5 + dim)
+    n = 900 if dim == 2 else 1500
+    lo, hi = np.zeros(dim), np.array([1.0, 0.8, 0.6][:dim])
+    flags = [periodic == "all"] * dim
+    x = lo + rng.random((n, dim)) * (hi - lo)
+    kinds = (rng.random(n) < 0.3).astype(int)
+    expected = brute_force(x, lo, hi, flags, 0.13)
+    for mode in ("plain", "by_kind"):
+        found, order, grid = cell_list_neighbors(x, lo, hi, flags, 0.13, kinds=kinds, mode=mode)
+        assert found == expected
+    found, _, _ = cell_list_neighbors(x, lo, hi, flags, 0.13, kinds=kinds, mode="fluid")
+    assert found == [{j for j in s if kinds[j] == 0} for s in expected]
+    assert np.all(np.diff(kinds[order]) >= 0)  # the fluid lists come first
+
+
 @pytest.mark.parametrize("periodic", [[False, False], [True, True]])
 def test_buffered_traversal_finds_the_same_neighbours_and_flags_a_crowd(taichi_cpu, periodic):
-    """The force pass's traversal (the scan keeps the indices, the body runs after) finds the brute-force sets;
-    a buffer sized for a sparser lattice keeps the first ``capacity`` and raises ``crowded`` to the real count."""
+    """The force pass's traversal (the scan keeps the indices, the bodies run after) finds the brute-force sets,
+    each neighbour through the body of its kind; a buffer sized for a sparser lattice keeps ``capacity`` of
+    them and raises ``crowded`` to the real count."""
     rng = np.random.default_rng(3)
     lo, hi, support = np.zeros(2), np.array([1.0, 0.8]), 0.13
     x = lo + rng.random((900, 2)) * (hi - lo)  # ~40 neighbours each
-    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support / 4)
+    kinds = (rng.random(900) < 0.3).astype(int)
+    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support / 4, kinds=kinds,
+                                         mode="buffered")
     assert grid.buffered and grid.capacity == 116
     assert found == brute_force(x, lo, hi, periodic, support)
     assert grid.crowded[None] == 0
-    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support)  # capacity 22
+    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support, kinds=kinds,
+                                         mode="buffered")  # capacity 22
     exact = brute_force(x, lo, hi, periodic, support)
     assert grid.capacity == 22 and grid.crowded[None] == max(len(s) for s in exact) > 22
     assert all(len(f) == min(len(s), 22) and f <= s for f, s in zip(found, exact))

@@ -10,8 +10,9 @@ viscosity, delta-SPH, walls), tg2d_2500 (the shipped Taylor-Green, nx = 50) and 
 Monaghan-Gingold and shifting), dam3d_2e5 (3-D dam break, h = 1.5 dx). Default: all but dam2d_1e6 and dam3d_2e5
 (add them by name). Figures are medians of the repeats after a warm-up (the fastest repeat too: on a shared machine
 it is the steadier figure); each repeat of the steps is followed by one of the bare loop, and the ratio is the
-median of the repeats' ratios (a shared machine's speed drifts within seconds); the start-up (scene, fields, JIT
-compile or offline-cache load) is timed apart.
+median of the repeats' ratios (a shared machine's speed drifts within seconds); where the step's grid lists fluid
+and wall particles apart (a scene with walls), a bare loop over lists of both kinds together follows too (the
+floor without that split); the start-up (scene, fields, JIT compile or offline-cache load) is timed apart.
 ``--against REV`` builds the git revision REV in a temporary worktree and runs each case of ``--runs`` to its end
 with both (``taichi-sph run``, alternating, each on a warm offline cache), printing both walls and their ratio.
 """
@@ -35,6 +36,7 @@ sys.path.insert(0, str(ROOT))
 from taichi_sph import config, output  # noqa: E402
 from taichi_sph.backend import ARCHS  # noqa: E402
 from taichi_sph.fields import reachable_fields  # noqa: E402
+from taichi_sph.neighbors import SKIN, CellGrid  # noqa: E402
 from taichi_sph.solver import make as make_solver  # noqa: E402
 from taichi_sph.visuals import color_values, renderer_for  # noqa: E402
 
@@ -66,12 +68,27 @@ CASES = {
 
 @ti.data_oriented
 class BareLoop:
-    """The machine's pair-loop limit: sum one scalar, W(r), over the same neighbour lists."""
+    """The machine's pair-loop limit: sum one scalar, W(r), over the same neighbour lists; with ``together``, over
+    lists that hold fluid and wall particles together (one range of particles per row of cells, where the step's
+    grid lists the kinds apart: two), on a copy of the positions in their order."""
 
-    def __init__(self, solver):
+    def __init__(self, solver, together: bool = False):
         self.s = solver
         self.out = ti.field(solver.p.dtype, solver.p.n)
         self.pairs = ti.field(ti.i64, ())
+        self.grid, self.pos = solver.grid, solver.p.pos
+        if together:
+            g = solver.grid
+            self.grid = CellGrid(g.n, g.dim, solver.domain[0], solver.domain[1], g.periodic, g.support,
+                                 SKIN * solver.h, 0.0, g.real)
+            self.pos = ti.Vector.field(g.dim, solver.p.dtype, g.n)
+            self._sort()
+
+    @ti.kernel
+    def _sort(self):
+        self.grid.build(self.s.p.pos)
+        for k in range(self.grid.n):
+            self.pos[k] = self.s.p.pos[self.grid.order[k]]
 
     @ti.func
     def _w(self, i, j, dr, r, acc: ti.template()):
@@ -83,17 +100,17 @@ class BareLoop:
 
     @ti.kernel
     def run(self):
-        for i in self.s.p.pos:
+        for i in self.pos:
             acc = ti.cast(0.0, self.s.p.dtype)
-            self.s.grid.for_each_neighbor(i, self.s.p.pos, self._w, acc)
+            self.grid.for_each_neighbor(i, self.pos, self._w, acc)
             self.out[i] = acc
 
     @ti.kernel
     def count(self):
         self.pairs[None] = 0
-        for i in self.s.p.pos:
+        for i in self.pos:
             acc = 0
-            self.s.grid.for_each_neighbor(i, self.s.p.pos, self._count, acc)
+            self.grid.for_each_neighbor(i, self.pos, self._count, acc)
             self.pairs[None] += acc
 
 
@@ -175,15 +192,20 @@ def bench(name: str, args):
         solver.step()
     split, solver.profile = solver.profile, None
     bare = BareLoop(solver)
-    bare.run()
-    bare.count()
+    together = BareLoop(solver, together=True) if solver.grid.split else None
+    for loop in (bare, together) if together else (bare,):
+        loop.run()
+        loop.count()
     pairs = int(bare.pairs[None])
+    assert together is None or int(together.pairs[None]) == pairs
     # repeats of args.steps steps, each followed by args.steps bare loops (launched back to back like the steps):
     # a ratio from neighbouring timings, so the machine's drift on a shared host cancels
-    step_all, bare_all = [], []
+    step_all, bare_all, together_all = [], [], []
     for _ in range(args.repeats):
         step_all.append(timed(lambda: [solver.step() for _ in range(args.steps)], 1)[0] / args.steps)
         bare_all.append(timed(lambda: [bare.run() for _ in range(args.steps)], 1)[0] / args.steps)
+        if together:
+            together_all.append(timed(lambda: [together.run() for _ in range(args.steps)], 1)[0] / args.steps)
     step_s, step_min, bare_s = statistics.median(step_all), min(step_all), statistics.median(bare_all)
     ratio = statistics.median(s / b for s, b in zip(step_all, bare_all))
     passes = 2  # the density pass at the midpoint and the force pass (the Antuono gradient rides along the latter)
@@ -203,6 +225,10 @@ def bench(name: str, args):
     print(f"bare pair loop (sum W over the same lists): {1e3 * bare_s:.2f} ms -> {pairs / bare_s:.3g} pairs/s; "
           f"full step = {ratio:.2f} x bare loop (median of the repeats' ratios; of the fastest of each: "
           f"{step_min / min(bare_all):.2f} x)")
+    if together:
+        print(f"bare pair loop on lists of both kinds together (one range a row of cells): "
+              f"{1e3 * statistics.median(together_all):.2f} ms; full step = "
+              f"{statistics.median(s / b for s, b in zip(step_all, together_all)):.2f} x that loop")
     busy = sum(split.values())
     print("split of a step: " + ", ".join(f"{k} {100 * v / busy:.0f} %" for k, v in
                                         sorted(split.items(), key=lambda kv: -kv[1])))
