@@ -223,10 +223,10 @@ class CellGrid:
             xi = pos[i]
             for k in range(kept.fluid):
                 j = kept.j[k]
-                bodies[0](i, j, self.separation(xi, pos[j]), kept.r[k], acc)
+                bodies[0](i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r[k]), acc)
             for k in range(self.capacity - kept.walls, self.capacity):
                 j = kept.j[k]
-                bodies[1](i, j, self.separation(xi, pos[j]), kept.r[k], acc)
+                bodies[1](i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r[k]), acc)
         else:
             self.around(i, pos[i], pos, bodies, acc)
 
@@ -234,7 +234,7 @@ class CellGrid:
     def _keep_fluid(self, i, j, dr, r, kept: ti.template()):
         if kept.fluid + kept.walls < self.capacity:
             kept.j[kept.fluid] = j
-            kept.r[kept.fluid] = r
+            kept.r[kept.fluid] = r * r
             kept.fluid += 1
         else:
             kept.beyond += 1
@@ -244,7 +244,7 @@ class CellGrid:
         if kept.fluid + kept.walls < self.capacity:
             kept.walls += 1
             kept.j[self.capacity - kept.walls] = j
-            kept.r[self.capacity - kept.walls] = r
+            kept.r[self.capacity - kept.walls] = r * r
         else:
             kept.beyond += 1
 
@@ -311,8 +311,35 @@ class CellGrid:
 
     @ti.func
     def _scan(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
+        if ti.static(body == self._keep_fluid or body == self._keep_wall):
+            if acc.fluid + acc.walls + last - first <= self.capacity:
+                self._keep_all(i, xi, pos, first, last, ti.static(body == self._keep_wall), acc)
+            else:
+                self._scan_each(i, xi, pos, first, last, body, acc)
+        else:
+            self._scan_each(i, xi, pos, first, last, body, acc)
+
+    @ti.func
+    def _scan_each(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
         for j in range(first, last):
             dr = xi - pos[j]
             r2 = dr.norm_sqr()
             if r2 < self.support**2 and j != i:
                 body(i, j, dr, ti.sqrt(r2), acc)
+
+    @ti.func
+    def _keep_all(self, i, xi, pos: ti.template(), first, last, wall: ti.template(), kept: ti.template()):
+        """Keep the neighbours among first..last without a branch: every candidate is written to the next slot,
+        which only a neighbour takes (the range fits in the buffer)."""
+        for j in range(first, last):
+            r2 = (xi - pos[j]).norm_sqr()
+            inside = ti.cast((r2 < self.support**2) & (j != i), ti.i32)
+            k = kept.fluid
+            if ti.static(wall):
+                k = self.capacity - 1 - kept.walls
+            kept.j[k] = j
+            kept.r[k] = r2
+            if ti.static(wall):
+                kept.walls += inside
+            else:
+                kept.fluid += inside
