@@ -13,7 +13,9 @@ gravity: [0.0, -9.81]
 geometry:
   fluid:
     - {lo: [0.0, 0.0], hi: [a, 2 * a]}
-  tank: {lo: [0.0, 0.0], hi: [4 * a, 3 * a]}
+  # walls 4a high: the run-up on the far wall reaches 3.5a by t = 0.5 (over walls 3a high its tip left the tank in
+  # some runs)
+  tank: {lo: [0.0, 0.0], hi: [4 * a, 4 * a]}
 initial: {type: hydrostatic}
 walls: {slip: no_slip, repulsion: 0.05}   # repulsion: thin films and jets at p ~ 0 stay off the walls
 density_diffusion: {type: antuono, delta: 0.1}

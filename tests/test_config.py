@@ -25,7 +25,7 @@ def test_every_shipped_case_loads():
 
 def test_params_expressions_and_overrides():
     cfg = config.load(CASES / "dam_break.yaml", ["params.a=0.0572", "time.end=0.1", "viscosity.alpha=0.01"])
-    assert cfg.geometry.tank.hi == pytest.approx([4 * 0.0572, 3 * 0.0572])
+    assert cfg.geometry.tank.hi == pytest.approx([4 * 0.0572, 4 * 0.0572])
     assert cfg.dx == pytest.approx(0.0572 / cfg.params["a_over_dx"])
     assert cfg.time.end == 0.1 and cfg.viscosity.params.alpha == 0.01
 

@@ -44,7 +44,7 @@ from taichi_sph.visuals import color_values, renderer_for  # noqa: E402
 def dam_break(n_target: float, dim: int, h_over_dx: float):
     layers = math.ceil(2 * h_over_dx)
     n = 8
-    count = (lambda k: 2 * k**2 + layers * 10 * k) if dim == 2 else (lambda k: 2 * k**3 + layers * 14 * k**2)
+    count = (lambda k: 2 * k**2 + layers * 12 * k) if dim == 2 else (lambda k: 2 * k**3 + layers * 14 * k**2)
     while count(n) < n_target:
         n += 1
     case = "dam_break" if dim == 2 else "dam_break_3d"
