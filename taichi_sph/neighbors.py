@@ -39,6 +39,17 @@ def min_periodic_length(support: float, skin: float) -> float:
     return (2 * REACH + 1) * (support + skin) / REACH
 
 
+def everywhere(body):
+    """Mark a pair body whose every term vanishes beyond the support and at r_ij = 0 (each has a factor W, F or
+    r_ij): a scan calls it for every candidate, with no branch on the distance (a loop LLVM vectorises)."""
+    body.everywhere = True
+    return body
+
+
+def _everywhere(body) -> bool:
+    return getattr(body, "everywhere", False)
+
+
 def _given(bodies) -> list:
     """The kinds (0: fluid, 1: walls) that a pair (fluid body, wall body) has a body for."""
     return [kind for kind, body in enumerate(bodies) if body is not None]
@@ -321,11 +332,16 @@ class CellGrid:
 
     @ti.func
     def _scan_each(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
-        for j in range(first, last):
-            dr = xi - pos[j]
-            r2 = dr.norm_sqr()
-            if r2 < self.support**2 and j != i:
-                body(i, j, dr, ti.sqrt(r2), acc)
+        if ti.static(_everywhere(body)):
+            for j in range(first, last):
+                dr = xi - pos[j]
+                body(i, j, dr, ti.sqrt(dr.norm_sqr()), acc)
+        else:
+            for j in range(first, last):
+                dr = xi - pos[j]
+                r2 = dr.norm_sqr()
+                if r2 < self.support**2 and j != i:
+                    body(i, j, dr, ti.sqrt(r2), acc)
 
     @ti.func
     def _keep_all(self, i, xi, pos: ti.template(), first, last, wall: ti.template(), kept: ti.template()):

@@ -41,7 +41,7 @@ from .body_force import BodyForce, ChannelForce, exact_flow
 from .diffusion import DensityDiffusion
 from .eos import StateEquation
 from .kernels import SmoothingKernel
-from .neighbors import SKIN, CellGrid
+from .neighbors import SKIN, CellGrid, everywhere
 from .particles import FLUID, Particles
 from .scene import build
 from .shifting import Shifting
@@ -221,6 +221,7 @@ class Solver:
         return AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity, dummy, normals)
 
     # ------------------------------------------------------------ pair terms
+    @everywhere
     @ti.func
     def _continuity(self, i, j, dr, r, acc: ti.template()):
         """Fluid neighbour j: acc.s, s_i = sum_j V_j v_ij . grad_i W_ij; acc.D (and acc.m): delta-SPH diffusion."""
@@ -228,6 +229,7 @@ class Solver:
         if ti.static(self.has_diffusion):
             self.diffusion.pair(i, j, dr, vf, acc)
 
+    @everywhere
     @ti.func
     def _divergence(self, i, j, dr, r, acc: ti.template()):
         """Any neighbour j's part of s_i, the whole pair term of a wall neighbour (which contributes its prescribed

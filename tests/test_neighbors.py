@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 import taichi as ti
 
-from taichi_sph.neighbors import CellGrid
+from taichi_sph.kernels import SmoothingKernel
+from taichi_sph.neighbors import CellGrid, everywhere
 
 MAX_NEIGHBORS = 256
 
@@ -181,3 +182,56 @@ def test_buffered_traversal_finds_the_same_neighbours_and_flags_a_crowd(taichi_c
     exact = brute_force(x, lo, hi, periodic, support)
     assert grid.capacity == 22 and grid.crowded[None] == max(len(s) for s in exact) > 22
     assert all(len(f) == min(len(s), 22) and f <= s for f, s in zip(found, exact))
+
+
+@ti.data_oriented
+class VanishingSum:
+    """sum_j F(r_ij) r_ij^2 (nothing beyond the support, nothing at j = i) through a body the scan calls for every
+    candidate (``everywhere``) and through one it calls for the neighbours only; and how often each was called."""
+
+    def __init__(self, grid: CellGrid, pos, kernel):
+        self.grid, self.pos, self.kernel = grid, pos, kernel
+        self.sums = ti.Vector.field(2, ti.f64, grid.n)
+        self.calls = ti.Vector.field(2, ti.i32, grid.n)
+
+    @ti.func
+    def _term(self, i, j, dr, r, acc: ti.template()):
+        acc[0] += self.kernel.F(r) * r * r
+        acc[1] += 1
+
+    @everywhere
+    @ti.func
+    def _term_everywhere(self, i, j, dr, r, acc: ti.template()):
+        self._term(i, j, dr, r, acc)
+
+    @ti.kernel
+    def build(self):
+        self.grid.build(self.pos)
+
+    @ti.kernel
+    def run(self):
+        for i in self.pos:
+            each = ti.Vector([0.0, 0.0], ti.f64)
+            every = ti.Vector([0.0, 0.0], ti.f64)
+            self.grid.for_each_neighbor(i, self.pos, self._term, each)
+            self.grid.for_each_neighbor(i, self.pos, self._term_everywhere, every)
+            self.sums[i] = ti.Vector([each[0], every[0]])
+            self.calls[i] = ti.cast(ti.Vector([each[1], every[1]]), ti.i32)
+
+
+def test_a_body_called_everywhere_sums_what_the_neighbours_give(taichi_cpu):
+    rng = np.random.default_rng(9)
+    lo, hi = np.zeros(2), np.array([1.0, 0.8])
+    x = lo + rng.random((900, 2)) * (hi - lo)
+    kernel = SmoothingKernel("wendland_c2", 2, 0.065)
+    pos = ti.Vector.field(2, ti.f64, len(x))
+    grid = CellGrid(len(x), 2, lo, hi, [True, False], kernel.support, 0.0, 0.0, ti.f64)
+    pos.from_numpy(x)
+    summed = VanishingSum(grid, pos, kernel)
+    summed.build()
+    pos.from_numpy(x[grid.order.to_numpy()])  # in cell order
+    summed.run()
+    sums, calls = summed.sums.to_numpy(), summed.calls.to_numpy()
+    assert np.all(calls[:, 0] > 10)  # many neighbours each
+    np.testing.assert_allclose(sums[:, 1], sums[:, 0], rtol=1e-12)
+    assert np.all(calls[:, 1] > calls[:, 0]) and calls[:, 1].sum() > 1.5 * calls[:, 0].sum()  # every candidate
