@@ -9,8 +9,9 @@ The order inside a cell follows the previous particle order, so the sort (and ev
 With the particles' kinds, fluid and wall particles are listed apart (the wall lists follow the fluid ones), and a
 pair body may be a pair (fluid body, wall body): each runs over its own lists, with no test of the neighbour's kind.
 On the CPU a heavy pair body can run apart from the scan (``for_each_neighbor_buffered``): the scan only keeps the
-indices and distances of the neighbours, in a buffer on the stack (fluid ones from its front, wall ones from its
-back), and the bodies then run over them in the same order.
+indices and squared distances of the neighbours, in a buffer on the stack (fluid ones from its front, wall ones from
+its back; each candidate is written to the next slot, which only a neighbour takes, so the scan has no branch on the
+distance: a branch that a splashing fluid makes unpredictable), and the bodies then run over them in the same order.
 """
 import math
 
@@ -100,7 +101,7 @@ class CellGrid:
             impl.current_cfg().arch == ti.cpu
         if self.buffered:
             self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32),
-                                          r=ti.types.vector(self.capacity, real), fluid=ti.i32, walls=ti.i32,
+                                          r2=ti.types.vector(self.capacity, real), fluid=ti.i32, walls=ti.i32,
                                           beyond=ti.i32)
             self.crowded = ti.field(ti.i32, ())  # the most neighbours a particle had beyond the buffer, else 0
 
@@ -234,10 +235,10 @@ class CellGrid:
             xi = pos[i]
             for k in range(kept.fluid):
                 j = kept.j[k]
-                bodies[0](i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r[k]), acc)
+                bodies[0](i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r2[k]), acc)
             for k in range(self.capacity - kept.walls, self.capacity):
                 j = kept.j[k]
-                bodies[1](i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r[k]), acc)
+                bodies[1](i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r2[k]), acc)
         else:
             self.around(i, pos[i], pos, bodies, acc)
 
@@ -245,7 +246,7 @@ class CellGrid:
     def _keep_fluid(self, i, j, dr, r, kept: ti.template()):
         if kept.fluid + kept.walls < self.capacity:
             kept.j[kept.fluid] = j
-            kept.r[kept.fluid] = r * r
+            kept.r2[kept.fluid] = r * r
             kept.fluid += 1
         else:
             kept.beyond += 1
@@ -255,7 +256,7 @@ class CellGrid:
         if kept.fluid + kept.walls < self.capacity:
             kept.walls += 1
             kept.j[self.capacity - kept.walls] = j
-            kept.r[self.capacity - kept.walls] = r * r
+            kept.r2[self.capacity - kept.walls] = r * r
         else:
             kept.beyond += 1
 
@@ -354,7 +355,7 @@ class CellGrid:
             if ti.static(wall):
                 k = self.capacity - 1 - kept.walls
             kept.j[k] = j
-            kept.r[k] = r2
+            kept.r2[k] = r2
             if ti.static(wall):
                 kept.walls += inside
             else:
