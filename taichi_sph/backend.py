@@ -3,6 +3,7 @@ or one named GPU backend. 64-bit floats only where Taichi's backend has them (it
 CUDA); elsewhere the solver's running sums are compensated f32 sums and ``precision: f64`` is refused.
 """
 import gc
+import math
 
 import taichi as ti
 from taichi.lang import impl
@@ -42,3 +43,29 @@ def init(arch: str, precision: str) -> None:
     if precision == "f64" and not has_f64():
         raise BackendError(f"precision f64: the {got.name} backend has no 64-bit floats; use precision: f32 "
                            f"(or arch: cpu)")
+
+
+# The loop policy: what a loop's size and the backend decide, in one place.
+# Below SERIAL_BELOW elements the light loops of a step (kicks, drifts, sort, reorder) run serially on the calling
+# thread of the CPU backend: a parallel CPU loop costs a thread-pool round trip (tens of microseconds) whatever its
+# size (tools/bench.py: serial pays at 1e4 particles, not at 1e5). On a GPU backend no loop runs serially: one
+# GPU thread is slow, and Mesa's software Vulkan (lavapipe) ends every loop of a shader invocation after 65 535
+# iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS), with no error.
+SERIAL_BELOW = 30000
+INVOCATION_LOOPS = 65535  # the most loop iterations one GPU invocation may run (lavapipe's limit)
+
+
+def on_cpu() -> bool:
+    """The running Taichi backend is the CPU."""
+    return impl.current_cfg().arch == ti.cpu
+
+
+def serial(n: int) -> bool:
+    """A light loop over n elements runs serially (``ti.loop_config(serialize=serial(n))``)."""
+    return on_cpu() and n < SERIAL_BELOW
+
+
+def chunk_length(n: int) -> int:
+    """The length of the chunks a scan over n elements runs in: about sqrt(n), so that the serial pass over the
+    chunks and each chunk's pass stay far below INVOCATION_LOOPS (n up to 4e9)."""
+    return max(1, int(math.sqrt(n)))

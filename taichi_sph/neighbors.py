@@ -17,9 +17,8 @@ import math
 
 import numpy as np
 import taichi as ti
-from taichi.lang import impl
-
-from .particles import FLUID, SERIAL_BELOW
+from . import backend
+from .particles import FLUID
 
 SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 REACH = 2  # cells per support radius: a particle's neighbours lie within REACH cells of its own
@@ -67,7 +66,7 @@ class CellGrid:
         ``kind``: the particles' kinds, to list fluid (FLUID) and wall particles apart, or None."""
         self.dim, self.n, self.real, self.kind = dim, n_particles, real, kind
         self.split = kind is not None
-        self.serial = n_particles < SERIAL_BELOW  # the sort's loops run serially (see particles.SERIAL_BELOW)
+        self.serial = backend.serial(n_particles)  # the sort's light loops
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
         self.reach = REACH
@@ -84,7 +83,7 @@ class CellGrid:
         self.length = ti.Vector(list(map(float, length)))
         self.cell_size = ti.Vector([length[d] / ncell[d] for d in range(dim)])
         self.margin = min(self.reach * length[d] / ncell[d] for d in range(dim)) - support
-        self.chunk = max(1, int(math.sqrt(self.num_lists)))
+        self.chunk = backend.chunk_length(self.num_lists)
         self.num_chunks = (self.num_lists + self.chunk - 1) // self.chunk
 
         self.cell_count = ti.field(ti.i32, self.num_lists)
@@ -98,7 +97,7 @@ class CellGrid:
         lattice = ball * (support / buffer_spacing)**dim if buffer_spacing else 0.0  # neighbours on a lattice
         self.capacity = int(2.0 * lattice) + 16
         self.buffered = self.split and bool(buffer_spacing) and self.capacity <= BUFFER_MAX and \
-            impl.current_cfg().arch == ti.cpu
+            backend.on_cpu()
         if self.buffered:
             self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32),
                                           r2=ti.types.vector(self.capacity, real), fluid=ti.i32, walls=ti.i32,

@@ -2,12 +2,10 @@
 import numpy as np
 import taichi as ti
 
+from . import backend
+
 FLUID, WALL = 0, 1
 STATE = ("pos", "vel", "rho", "mass", "kind")
-# below this many particles the light loops of a step (kicks, drifts, sort, reorder) run serially on the calling
-# thread: a parallel loop of the CPU backend costs a thread-pool round trip (tens of microseconds) whatever its size
-# (measured with tools/bench.py: serial pays at 1e4 particles, not at 1e5)
-SERIAL_BELOW = 30000
 
 
 @ti.data_oriented
@@ -20,12 +18,13 @@ class Particles:
 
     def __init__(self, n: int, dim: int, dtype):
         self.n, self.dim, self.dtype = n, dim, dtype
-        self.serial = n < SERIAL_BELOW  # light loops: ti.loop_config(serialize=self.serial)
+        self.serial = backend.serial(n)  # light loops: ti.loop_config(serialize=self.serial)
         self.pos = ti.Vector.field(dim, dtype, n)
         self.vel = ti.Vector.field(dim, dtype, n)
         self.rho = ti.field(dtype, n)
         self.mass = ti.field(dtype, n)
-        self.kind = ti.field(ti.i8, n)
+        # i32, not i8: Taichi 1.7's SPIR-V layout puts the next field over the last n % 4 bytes of an i8 field
+        self.kind = ti.field(ti.i32, n)
         self.acc = ti.Vector.field(dim, dtype, n)
         self.drho = ti.field(dtype, n)
         self.inv_rho = ti.field(dtype, n)

@@ -7,7 +7,8 @@ import taichi as ti
 @ti.data_oriented
 class SavedState:
     def __init__(self, particles, named_fields):
-        """named_fields: (name, per-particle field) pairs; "kind" is the int8 particle kind, the rest are real."""
+        """named_fields: (name, per-particle field) pairs; "kind" is the particle kind (int8 in numpy,
+        i32 on the device), the rest are real."""
         self.p = particles
         self.saved = tuple(named_fields)
         self.copies = tuple(particles.like(f) for _, f in self.saved)
@@ -59,9 +60,9 @@ class SavedState:
 
     def get(self, copy: bool = False) -> dict:
         """The fields (or their copies) as numpy arrays, by name."""
-        table, kinds = np.zeros((self.p.n, self._width), self.p.real), np.zeros(self.p.n, np.int8)
+        table, kinds = np.zeros((self.p.n, self._width), self.p.real), np.zeros(self.p.n, np.int32)
         self._transfer(table, kinds, int(copy), True)
-        data = {"kind": kinds}
+        data = {"kind": kinds.astype(np.int8)}
         for name, col, size in self._columns:
             data[name] = np.ascontiguousarray(table[:, col] if size == 0 else table[:, col:col + size])
         return data
@@ -72,4 +73,4 @@ class SavedState:
         for name, col, size in self._columns:
             if name in data:
                 table[:, col:col + max(size, 1)] = np.asarray(data[name]).reshape(self.p.n, -1)
-        self._transfer(table, np.asarray(data["kind"], np.int8), 0, False)
+        self._transfer(table, np.asarray(data["kind"], np.int32), 0, False)

@@ -1,6 +1,7 @@
-"""The same code on a GPU backend: a 20-step dam break and a 20-step Taylor-Green on Vulkan (in CI Mesa's software
-driver, which compiles the SPIR-V a GPU would get) agree with the CPU run to f32 round-off; f64 on a backend
-without 64-bit floats is one clear line."""
+"""The same code on a GPU backend: the default dam break and the wall impact at their shipped resolutions, the
+wall impact at a size that is no multiple of 4, and a Taylor-Green vortex, on Vulkan (in CI Mesa's software driver,
+which compiles the SPIR-V a GPU would get), agree with the CPU run to f32 round-off after hundreds of steps (state
+and diagnostics row); f64 on a backend without 64-bit floats is one clear line."""
 import os
 import subprocess
 import sys
@@ -14,10 +15,10 @@ from taichi_sph.runner import make_solver
 from conftest import CASES, ROOT
 
 
-def twenty_steps(case, overrides, arch):
+def run_steps(case, overrides, arch, steps):
     cfg = config.load(CASES / f"{case}.yaml", overrides + [f"arch={arch}"])
     _, solver = make_solver(cfg)
-    for _ in range(20):
+    for _ in range(steps):
         solver.step()
     return solver.checkpoint(), solver.diagnostics()
 
@@ -31,21 +32,41 @@ def vulkan_or_skip():
         pytest.skip(str(err))
 
 
-@pytest.mark.parametrize("case, overrides", [("dam_break", ["params.a_over_dx=12"]),
-                                             ("taylor_green", ["params.nx=20"])])
-def test_vulkan_run_agrees_with_the_cpu_run(case, overrides):
+def nearest(pos, others):
+    """For each row of pos, the index of the nearest row of others and its distance (round-off may reorder the
+    particles of one run against the other's)."""
+    index, distance = np.empty(len(pos), int), np.empty(len(pos))
+    for start in range(0, len(pos), 1000):
+        d2 = ((pos[start:start + 1000, None, :] - others[None, :, :])**2).sum(axis=-1)
+        index[start:start + 1000] = d2.argmin(axis=1)
+        distance[start:start + 1000] = np.sqrt(d2.min(axis=1))
+    return index, distance
+
+
+# the shipped dam break and wall impact: the sizes at which Vulkan went wrong (light loops run serially: Mesa's
+# software Vulkan ends a shader invocation's loops after 65 535 iterations in all); the wall impact at H/dx = 25
+# has 2 618 particles (an i8 field of that length had its last 2 bytes under the next field on Vulkan)
+@pytest.mark.parametrize("case, overrides, steps", [("dam_break", [], 200),
+                                                    ("dam_break_wall_impact", [], 200),
+                                                    ("dam_break_wall_impact", ["params.H_over_dx=25"], 100),
+                                                    ("taylor_green", ["params.nx=20"], 20)])
+def test_vulkan_run_agrees_with_the_cpu_run(case, overrides, steps):
     vulkan_or_skip()
-    (cpu, row_cpu), (gpu, row_gpu) = (twenty_steps(case, overrides, arch) for arch in ("cpu", "vulkan"))
-    assert row_gpu["step"] == row_cpu["step"] == 20
-    # f32 round-off, summed in another order, grows over 20 steps to ~1e-7 of the extent in position, ~1e-5 of
-    # the top speed in velocity (measured 5e-8 and 1.5e-5); a missing or wrong term is O(1) off
+    (cpu, row_cpu), (gpu, row_gpu) = (run_steps(case, overrides, arch, steps) for arch in ("cpu", "vulkan"))
+    assert row_gpu["step"] == row_cpu["step"] == steps
+    # f32 round-off, summed in another order, grows over 200-300 steps to ~3e-7 of the extent in position, ~7e-5
+    # of the top speed in velocity, ~7e-7 in density, ~5e-5 in the energies (measured); a missing or wrong term,
+    # or a particle of the wrong kind, is far off
     assert row_gpu["t"] == pytest.approx(row_cpu["t"], rel=1e-6)
-    extent = np.ptp(cpu["pos"], axis=0).max()
-    assert np.abs(gpu["pos"] - cpu["pos"]).max() < 1e-6 * extent
-    assert np.abs(gpu["vel"] - cpu["vel"]).max() < 1e-4 * np.abs(cpu["vel"]).max()
-    assert np.abs(gpu["rho"] - cpu["rho"]).max() < 1e-6 * np.abs(cpu["rho"]).max()
-    for key in ("kinetic", "internal", "budget"):  # compensated f32 sums on Vulkan, f64 on the CPU
-        assert row_gpu[key] == pytest.approx(row_cpu[key], rel=1e-5, abs=1e-6 * abs(row_cpu["budget"])), key
+    match, distance = nearest(cpu["pos"], gpu["pos"])
+    assert len(set(match)) == len(match)
+    assert distance.max() < 1e-5 * np.ptp(cpu["pos"], axis=0).max()
+    assert np.array_equal(gpu["kind"][match], cpu["kind"])
+    assert np.abs(gpu["vel"][match] - cpu["vel"]).max() < 1e-3 * np.abs(cpu["vel"]).max()
+    assert np.abs(gpu["rho"][match] - cpu["rho"]).max() < 1e-5 * np.abs(cpu["rho"]).max()
+    # compensated f32 sums on Vulkan, f64 on the CPU
+    for key in ("kinetic", "potential", "internal", "budget", "dissipated", "max_density_deviation"):
+        assert row_gpu[key] == pytest.approx(row_cpu[key], rel=5e-4, abs=1e-6 * abs(row_cpu["budget"])), key
 
 
 def test_f64_on_a_backend_without_it_is_one_clear_line(tmp_path):
