@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .diffusion import REGISTRY as DIFFUSION_TERMS
 from .kernels import Q_MAX
 from .viscosity import REGISTRY
 from .viscosity import effective as effective_viscosity
@@ -58,7 +59,7 @@ def resolve(cfg) -> Resolved:
           "moving_walls": any(b.velocity and any(b.velocity) for b in cfg.geometry.walls),
           "wall_friction": walls and cfg.walls.slip == "no_slip",
           "wall_repulsion": walls and cfg.walls.repulsion > 0,
-          "density_diffusion": cfg.density_diffusion.type != "none",
+          "density_diffusion": DIFFUSION_TERMS[cfg.density_diffusion.type].Model is not None,
           "shifting": cfg.shifting.type != "none", "viscosity": REGISTRY[cfg.viscosity.model].Model is not None,
           "conjugate_pressure": cfg.pressure_gradient == "conjugate", "fixed_dt": cfg.time.dt is not None}
     viscous_dt = cfg.time.viscous_factor * h**2 / eff.diffusivity if eff is not None and eff.diffusivity > 0 \

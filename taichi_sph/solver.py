@@ -38,7 +38,7 @@ import taichi as ti
 
 from . import backend
 from .body_force import BodyForce, ChannelForce, exact_flow
-from .diffusion import DensityDiffusion
+from . import diffusion
 from .eos import StateEquation
 from .kernels import SmoothingKernel
 from .neighbors import SKIN, CellGrid, everywhere
@@ -109,9 +109,7 @@ class Solver:
             if physics.has("wall_repulsion") else None
         self.crossing = WallCrossing(self.p, physics.solids, physics.periodic,
                                      cfg.stop_if.wall_penetration * cfg.dx) if physics.has("walls") else None
-        dd = cfg.density_diffusion
-        self.diffusion = DensityDiffusion(dd.type, dd.delta, cfg.h, cfg.fluid.c0, self.p, self.grid,
-                                          self.kernel) if physics.has("density_diffusion") else None
+        self.density_terms = diffusion.terms(cfg, self.p)  # delta-SPH (diffusion/base.py)
         sh = cfg.shifting
         self.shifting = Shifting(sh.R, sh.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, self.p, self.grid,
                                  self.kernel) if physics.has("shifting") else None
@@ -119,7 +117,7 @@ class Solver:
         self.has_gravity = self.gravity is not None
         self.has_body_force = self.body is not None
         self.conjugate_pressure = physics.has("conjugate_pressure")
-        self.has_diffusion = self.diffusion is not None
+        self.has_diffusion = len(self.density_terms) > 0
         self.check_crossing = self.crossing is not None
         self.has_repulsion = self.repulsion is not None
         self.has_viscosity = len(self.viscous) > 0
@@ -163,10 +161,11 @@ class Solver:
         self.step_count = ti.field(ti.i32, ())
         self.lands = ti.field(ti.i32, ())  # 1: this step lands on t_stop
         self.first_bad = ti.field(ti.i32, ())  # 4 k + quantity of the first non-finite particle k, else 4 n
-        # the renormalised density gradient (Antuono delta-SPH) rides along the force pass: one traversal less
-        self.fused_gradient = self.diffusion is not None and self.diffusion.renormalised
-        extra = dict(L=ti.types.matrix(cfg.dim, cfg.dim, dtype), g=ti.types.vector(cfg.dim, dtype)) \
-            if self.fused_gradient else {}
+        # the density terms' fields of the last state (Antuono's renormalised gradient) ride along the force pass
+        extra = {}
+        for term in self.density_terms:
+            extra.update(term.force_accumulator())
+        carried = tuple(pair for term in self.density_terms for pair in term.carried)
         if self.has_repulsion:
             extra["phi"] = dtype
         if self.has_shifting:
@@ -178,25 +177,23 @@ class Solver:
         # v_i, rho_i (here and in Force): read once per particle, not per pair (LLVM vectorises the pair loops, and
         # reads per pair become gathers)
         self.Continuity = ti.types.struct(s=dtype, v_i=ti.types.vector(cfg.dim, dtype), rho_i=dtype,
-                                          **(self.diffusion.accumulator() if self.has_diffusion else {}))
+                                          **{k: v for term in self.density_terms for k, v in term.accumulator().items()})
         self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
                                      p_i=dtype, inv_rho_i=dtype, rho_i=dtype, v_i=ti.types.vector(cfg.dim, dtype),
                                      **extra)
         self.ParticleSums = ti.types.struct(power=real, wall_energy=real, wall_viscous_power=real, body_power=real)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         # fields read after a sort before they are recomputed: drho (the next step's density prediction), the
-        # renormalised density gradient of the last force pass (by the next density pass), and acc after shifting
-        # (by the next step's first kick)
-        self.p.carry((self.p.drho,) + ((self.diffusion.grad_rho,) if self.fused_gradient else ()) +
-                     ((self.p.acc,) if self.shifting is not None else ()))
+        # density terms' fields of the last force pass (by the next density pass), and acc after shifting (by the
+        # next step's first kick)
+        self.p.carry((self.p.drho,) + tuple(f for _, f in carried) + ((self.p.acc,) if self.shifting is not None else ()))
         self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
         if not self.conjugate_pressure:  # p / rho^2 of each particle, for the force pass's symmetric pair
             self.p_over_rho2 = ti.field(dtype, n)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
         self.state = SavedState(self.p, (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho),
                                          ("mass", self.p.mass), ("kind", self.p.kind), ("acc", self.p.acc),
-                                         ("drho", self.p.drho)) +
-                                ((("grad_rho", self.diffusion.grad_rho),) if self.fused_gradient else ()))
+                                         ("drho", self.p.drho)) + carried)
         self._kept_clock = None  # the clocks of the state kept on the device
         self.phases = self._phases()
         # every field above exists before the first kernel runs (this load): fields made later live in another
@@ -224,10 +221,10 @@ class Solver:
     @everywhere
     @ti.func
     def _continuity(self, i, j, dr, r, acc: ti.template()):
-        """Fluid neighbour j: acc.s, s_i = sum_j V_j v_ij . grad_i W_ij; acc.D (and acc.m): delta-SPH diffusion."""
+        """Fluid neighbour j: acc.s, s_i = sum_j V_j v_ij . grad_i W_ij; the density terms' pair sums."""
         vf = self._divergence(i, j, dr, r, acc)
-        if ti.static(self.has_diffusion):
-            self.diffusion.pair(i, j, dr, vf, acc)
+        for k in ti.static(range(len(self.density_terms))):
+            self.density_terms[k].pair(i, j, dr, vf, acc)
 
     @everywhere
     @ti.func
@@ -242,8 +239,8 @@ class Solver:
     def _momentum(self, i, j, dr, r, acc: ti.template()):
         """The pair terms of fluid neighbour j."""
         f = self.kernel.F(r)  # once per pair: grad_i W_ij = -r_ij f
-        if ti.static(self.fused_gradient):
-            self.diffusion.gradient_pair(i, j, dr, f * self.p.mass[j] * self.p.inv_rho[j], acc)
+        for k in ti.static(range(len(self.density_terms))):
+            self.density_terms[k].force_pair(i, j, dr, f * self.p.mass[j] * self.p.inv_rho[j], acc)
         self._pressure(j, dr, r, f, acc)
         if ti.static(self.has_viscosity):
             vij = acc.v_i - self.p.vel[j]
@@ -306,13 +303,13 @@ class Solver:
         rho_i = self.p.rho[i]
         acc = self.Continuity(s=0.0, v_i=self.p.vel[i], rho_i=rho_i)  # the sums start at 0
         self.grid.for_each_neighbor(i, self.p.pos, ti.static(self._by_kind(self._continuity, self._divergence)), acc)
-        diffusion = 0.0 * rho_i
-        if ti.static(self.has_diffusion):
-            diffusion = self.diffusion.total(i, acc)
-        self.p.drho[i] = rho_i * acc.s + diffusion
+        d_i = 0.0 * rho_i
+        for k in ti.static(range(len(self.density_terms))):
+            d_i += self.density_terms[k].total(i, acc)
+        self.p.drho[i] = rho_i * acc.s + d_i
         for k in ti.static(range(len(self.viscous))):
             self.viscous[k].continuity(i, acc.s)
-        return ti.cast(self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * diffusion, self.real_sum)
+        return ti.cast(self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * d_i, self.real_sum)
 
     @ti.func
     def _force_pass(self):
@@ -347,8 +344,8 @@ class Solver:
             acc.p_over_rho2_i = self.p_over_rho2[i]
         bodies = ti.static(self._by_kind(self._momentum, self._momentum_wall))
         self.grid.for_each_neighbor_buffered(i, self.p.pos, bodies, acc)
-        if ti.static(self.fused_gradient):
-            self.diffusion.store_gradient(i, acc)
+        for k in ti.static(range(len(self.density_terms))):
+            self.density_terms[k].force_store(i, acc)
         if ti.static(self.has_shifting):
             self.shifting.store(i, self.p.mass[i] * acc.inv_rho_i, acc)
         a = acc.a + acc.visc

@@ -37,11 +37,12 @@ def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
 def test_scene_pays_only_for_its_features():
     cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=20"])
     _, solver = make_solver(cfg)
-    assert solver.walls is None and solver.diffusion is None and not solver.has_gravity
+    assert solver.walls is None and solver.density_terms == () and not solver.has_gravity
     cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "density_diffusion.type=molteni",
                                                  "walls.slip=free_slip"])
     _, solver = make_solver(cfg)
-    assert solver.diffusion.grad_rho is None  # no renormalised gradient for Molteni-Colagrossi
+    (term,) = solver.density_terms
+    assert term.carried == () and not hasattr(term, "grad_rho")  # no renormalised gradient for Molteni-Colagrossi
     assert solver.walls.v_dummy is not None  # the artificial viscosity sees a free-slip wall's dummy velocity
     for model in ("morris", "none"):  # terms that do not interact with free-slip walls: no dummy velocity
         cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "walls.slip=free_slip",

@@ -1,5 +1,5 @@
-"""README's generated tables: the case keys (from the config types, taichi_sph/config/schema.py) and the viscous terms
-(from the registry, taichi_sph/viscosity/).
+"""README's generated tables: the case keys (from the config types, taichi_sph/config/schema.py), the viscous terms
+and the density-diffusion terms (from their registries, taichi_sph/viscosity/ and taichi_sph/diffusion/).
 
     python tools/config_reference.py           # print the tables
     python tools/config_reference.py --write   # replace them in README.md
@@ -10,10 +10,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from taichi_sph import diffusion  # noqa: E402
 from taichi_sph.config import reference_markdown  # noqa: E402
 from taichi_sph.viscosity import model_table  # noqa: E402
 
-TABLES = {"case-keys": reference_markdown, "viscous-terms": model_table}
+TABLES = {"case-keys": reference_markdown, "viscous-terms": model_table, "diffusion-terms": diffusion.table}
 
 
 def markers(name: str):

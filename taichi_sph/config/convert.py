@@ -9,9 +9,11 @@ from typing import Any, Literal
 from ..viscosity import ADDONS as VISCOSITY_ADDONS
 from ..viscosity import REGISTRY as VISCOSITY_MODELS
 from .expressions import evaluate, suggest
-from .schema import ConfigError, ViscosityConfig
+from .schema import ConfigError, Registered, ViscosityConfig
 def describe(tp) -> str:
     origin = typing.get_origin(tp)
+    if _registered(tp):
+        return "one of " + ", ".join(repr(a) for a in tp.registry)
     if origin is Literal:
         return "one of " + ", ".join(repr(a) for a in typing.get_args(tp))
     if origin in (typing.Union, types.UnionType):
@@ -27,6 +29,10 @@ def describe(tp) -> str:
     return {float: "a number", int: "an integer", bool: "true or false", str: "a string"}.get(tp, str(tp))
 
 
+def _registered(tp) -> bool:
+    return isinstance(tp, type) and issubclass(tp, Registered)
+
+
 def convert(tp, value, path: str, names: dict[str, float]):
     """Turn raw YAML ``value`` into type ``tp``; raise ConfigError naming ``path`` when it does not fit."""
     origin = typing.get_origin(tp)
@@ -39,6 +45,10 @@ def convert(tp, value, path: str, names: dict[str, float]):
             return None
         inner = [a for a in args if a is not type(None)]
         return convert(inner[0], value, path, names)
+    if _registered(tp):
+        if not isinstance(value, str) or value not in tp.registry:
+            raise ConfigError(f"{path}: expected {describe(tp)}, got {value!r}{suggest(str(value), tp.registry)}")
+        return value
     if origin is Literal:
         if value not in typing.get_args(tp):
             raise ConfigError(f"{path}: expected {describe(tp)}, got {value!r}{suggest(str(value), map(str, typing.get_args(tp)))}")
@@ -108,7 +118,7 @@ def _viscosity(value, path: str, names: dict[str, float]) -> ViscosityConfig:
         raise ConfigError(f"{path}: expected a mapping, got {value!r}")
     value = dict(value or {})
     model = value.pop("model", "none")
-    if model not in VISCOSITY_MODELS:
+    if not isinstance(model, str) or model not in VISCOSITY_MODELS:
         raise ConfigError(f"{path}.model: unknown viscous model {model!r}{suggest(str(model), VISCOSITY_MODELS)}; "
                           f"known models: {', '.join(VISCOSITY_MODELS)}")
     addons = {}

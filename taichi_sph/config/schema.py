@@ -5,12 +5,25 @@ from dataclasses import dataclass, field
 from typing import Annotated as A
 from typing import Any, Literal, Optional
 
+from ..diffusion import REGISTRY as DIFFUSION_TERMS
 from ..viscosity import REGISTRY as VISCOSITY_MODELS
 from ..viscosity import bulk as bulk_term
 
 
 class ConfigError(ValueError):
     """A case file or override that cannot be used; the message names the key path."""
+
+
+class Registered(str):
+    """A key that names an entry of a registry (read when a case is loaded: a term registered later counts)."""
+    registry: dict = {}
+
+
+def registered(registry: dict) -> type:
+    return type("Registered", (Registered,), {"registry": registry})
+
+
+DiffusionType = registered(DIFFUSION_TERMS)
 
 
 # Each key's meaning and unit is its Annotated text: README's key reference is generated from it.
@@ -100,7 +113,7 @@ class WallsConfig:
 
 @dataclass
 class DiffusionConfig:
-    type: A[Literal["none", "molteni", "antuono"], "delta-SPH density diffusion"] = "none"
+    type: A[DiffusionType, "delta-SPH density diffusion"] = "none"
     delta: A[float, "delta-SPH coefficient"] = 0.1
 
 

@@ -1,0 +1,21 @@
+"""Density-diffusion registry: ``density_diffusion.type`` in a case names one module here. The contract of a module
+is in ``base.py``; every list of terms (config, the README's tables) is derived from this line.
+"""
+from . import antuono, molteni, none
+from .base import Context, Row, Term  # noqa: F401 (the contract)
+
+REGISTRY = {"none": none, "molteni": molteni, "antuono": antuono}
+
+
+def terms(cfg, particles) -> tuple:
+    """The device terms of a validated case (none or one), each allocating its own fields."""
+    dd = cfg.density_diffusion
+    model = REGISTRY[dd.type].Model
+    return () if model is None else (model(dd.delta, Context(h=cfg.h, c0=cfg.fluid.c0), particles),)
+
+
+def table() -> str:
+    """The README's table of density-diffusion terms."""
+    lines = ["| `density_diffusion.type` | D_i | source |", "|---|---|---|"]
+    lines += [f"| `{name}` | {m.ROW.computes} | {m.ROW.source} |" for name, m in REGISTRY.items()]
+    return "\n".join(lines)
