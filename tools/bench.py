@@ -19,6 +19,8 @@ with both (``taichi-sph run``, alternating, each on a warm offline cache), print
 import argparse
 import json
 import math
+import os
+import platform
 import resource
 import statistics
 import subprocess
@@ -279,7 +281,7 @@ def whole_runs(rev: str, cases, rounds: int) -> None:
                         if k > 0:
                             steps = json.loads((out / "metrics.json").read_text())["steps"]
                             walls[case, tree].append((total, steps))
-            print(f"\n== whole runs (process wall, warm offline cache), median of {rounds}")
+            print(f"\n== whole runs (process wall, warm offline cache), median of {rounds}; {machine()}")
             for case in cases:
                 new, ref = (statistics.median(w for w, _ in walls[case, t]) for t in trees)
                 steps = {t: walls[case, t][0][1] for t in trees}
@@ -287,6 +289,25 @@ def whole_runs(rev: str, cases, rounds: int) -> None:
                       f"({steps[rev]} steps): {ref / new:.2f} x faster")
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], capture_output=True)
+
+
+VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512vl", "avx512bw", "avx512dq", "neon", "asimd")
+
+
+def machine() -> str:
+    """The CPU model, its vector extensions and the cores, which every ratio depends on (Linux /proc/cpuinfo)."""
+    model, flags = platform.processor() or platform.machine(), set()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() in ("flags", "Features"):
+                flags |= set(value.split())
+    except OSError:
+        pass
+    vector = " ".join(f for f in VECTOR_FLAGS if f in flags) or "unknown"
+    return f"CPU: {model}; vector extensions: {vector}; {os.cpu_count()} logical cores"
 
 
 def main():
@@ -300,6 +321,7 @@ def main():
     ap.add_argument("--runs", nargs="+", default=["taylor_green", "dam_break"], help="cases run to their end")
     ap.add_argument("--rounds", type=int, default=1, help="whole runs per tree and case")
     args = ap.parse_args()
+    print(machine())
     for name in args.cases:
         bench(name, args)
     if args.against:
