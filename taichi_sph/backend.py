@@ -52,7 +52,6 @@ def init(arch: str, precision: str) -> None:
 # GPU thread is slow, and Mesa's software Vulkan (lavapipe) ends every loop of a shader invocation after 65 535
 # iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS), with no error.
 SERIAL_BELOW = 30000
-INVOCATION_LOOPS = 65535  # the most loop iterations one GPU invocation may run (lavapipe's limit)
 
 
 def on_cpu() -> bool:
@@ -67,5 +66,5 @@ def serial(n: int) -> bool:
 
 def chunk_length(n: int) -> int:
     """The length of the chunks a scan over n elements runs in: about sqrt(n), so that the serial pass over the
-    chunks and each chunk's pass stay far below INVOCATION_LOOPS (n up to 4e9)."""
+    chunks and each chunk's pass stay far below lavapipe's 65 535 iterations (n up to 4e9)."""
     return max(1, int(math.sqrt(n)))

@@ -117,7 +117,6 @@ class Solver:
         self.has_gravity = self.gravity is not None
         self.has_body_force = self.body is not None
         self.conjugate_pressure = physics.has("conjugate_pressure")
-        self.has_diffusion = len(self.density_terms) > 0
         self.check_crossing = self.crossing is not None
         self.has_repulsion = self.repulsion is not None
         self.has_viscosity = len(self.viscous) > 0
@@ -294,7 +293,7 @@ class Solver:
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
                 power = self._density_rate(i)
-                if ti.static(self.has_diffusion):
+                if ti.static(len(self.density_terms) > 0):
                     self.diffusion_power[None] += power
 
     @ti.func
