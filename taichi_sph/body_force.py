@@ -1,21 +1,11 @@
-"""Body forces per unit mass: gravity, a compile-time constant (a potential), and ``body_force``, a field of position
-and time with the exact flow it drives (``references.DeceleratingChannel``), whose work enters the energy budget.
-A scene without one compiles no term."""
+"""The body force field of ``body_force``, a function of position and time, with the exact flow it drives
+(``references.DeceleratingChannel``): its formulas on the device. The term of the force pass is
+``forces/body_force.py``."""
 import math
 
 import taichi as ti
 
 from .references import DeceleratingChannel
-
-
-@ti.data_oriented
-class BodyForce:
-    def __init__(self, g):
-        self.g = ti.Vector(list(map(float, g)))
-
-    @ti.func
-    def value(self):
-        return self.g
 
 
 def exact_flow(cfg) -> DeceleratingChannel:

@@ -10,12 +10,11 @@ import numpy as np
 
 from .diffusion import REGISTRY as DIFFUSION_TERMS
 from .kernels import Q_MAX
-from .viscosity import REGISTRY
 from .viscosity import effective as effective_viscosity
 from .viscosity.base import Effective
 
 FEATURES = ("gravity", "body_force", "relaxation", "walls", "moving_walls", "wall_friction", "wall_repulsion",
-            "density_diffusion", "shifting", "viscosity", "conjugate_pressure", "fixed_dt")  # what the solver compiles in (ti.static), by name
+            "density_diffusion", "shifting", "fixed_dt")  # what the solver compiles in (ti.static), by name
 
 
 @dataclass(frozen=True)
@@ -60,8 +59,7 @@ def resolve(cfg) -> Resolved:
           "wall_friction": walls and cfg.walls.slip == "no_slip",
           "wall_repulsion": walls and cfg.walls.repulsion > 0,
           "density_diffusion": DIFFUSION_TERMS[cfg.density_diffusion.type].Model is not None,
-          "shifting": cfg.shifting.type != "none", "viscosity": REGISTRY[cfg.viscosity.model].Model is not None,
-          "conjugate_pressure": cfg.pressure_gradient == "conjugate", "fixed_dt": cfg.time.dt is not None}
+          "shifting": cfg.shifting.type != "none", "fixed_dt": cfg.time.dt is not None}
     viscous_dt = cfg.time.viscous_factor * h**2 / eff.diffusivity if eff is not None and eff.diffusivity > 0 \
         else None
     return Resolved(h=h, support=support, lo=lo, hi=hi, periodic=periodic, solids=solids, wall_layers=layers,

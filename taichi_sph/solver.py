@@ -36,26 +36,25 @@ from dataclasses import dataclass
 import numpy as np
 import taichi as ti
 
-from . import backend
-from .body_force import BodyForce, ChannelForce, exact_flow
-from . import diffusion
+from . import backend, diffusion, forces
+from .body_force import ChannelForce, exact_flow
 from .eos import StateEquation
 from .kernels import SmoothingKernel
 from .neighbors import SKIN, CellGrid, everywhere
 from .particles import FLUID, Particles
 from .scene import build
-from .shifting import Shifting
 from .relaxation import Relaxation
 from .resolved import resolve
 from .viscosity import terms as viscous_terms
 from .running import Running
 from .saved import SavedState
-from .walls import AdamiWalls, WallCrossing, WallNormals, WallRepulsion
+from .walls import AdamiWalls, WallCrossing, WallNormals
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
 RUNNING = ("t", "dissipated", "diffused", "wall_work", "body_work", "relaxed")  # sums over the whole run (Running)
-ROW = SUMS + ("dissipation_power", "wall_energy", "deepest", "dt", "dt0") + RUNNING + \
+READOUTS = ("dissipation_power", "wall_energy")  # read from the terms' fields (forces/base.py), else 0
+ROW = SUMS + READOUTS + ("deepest", "dt", "dt0") + RUNNING + \
     tuple(f"{name}_comp" for name in RUNNING)  # *_comp: the compensations of f32 running sums (else 0)
 EXTREMES = ("max_speed", "max_acceleration")  # what the dt rule reads, by name: self.extremes[_X["max_speed"]]
 _X = {name: k for k, name in enumerate(EXTREMES)}
@@ -100,56 +99,35 @@ class Solver:
                              self.p.kind if physics.has("walls") else None)
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
-        self.gravity = BodyForce(cfg.gravity) if physics.has("gravity") else None
-        self.body = ChannelForce(exact_flow(cfg)) if physics.has("body_force") else None
         self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
         self.walls = self._walls(cfg) if physics.has("walls") else None
-        self.repulsion = WallRepulsion(cfg.walls.repulsion, cfg.fluid.c0, cfg.dx,
-                                       ti.f64 if backend.has_f64() else ti.f32) \
-            if physics.has("wall_repulsion") else None
         self.crossing = WallCrossing(self.p, physics.solids, physics.periodic,
                                      cfg.stop_if.wall_penetration * cfg.dx) if physics.has("walls") else None
         self.density_terms = diffusion.terms(cfg, self.p)  # delta-SPH (diffusion/base.py)
-        sh = cfg.shifting
-        self.shifting = Shifting(sh.R, sh.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, self.p, self.grid,
-                                 self.kernel) if physics.has("shifting") else None
-        # compile-time switches
-        self.has_gravity = self.gravity is not None
-        self.has_body_force = self.body is not None
-        self.conjugate_pressure = physics.has("conjugate_pressure")
-        self.check_crossing = self.crossing is not None
-        self.has_repulsion = self.repulsion is not None
-        self.has_viscosity = len(self.viscous) > 0
-        self.wall_friction = self.walls is not None and self.walls.no_slip
-        self.free_slip_dummy = self.walls is not None and self.walls.has_dummy and not self.walls.no_slip
-        self.has_walls = self.walls is not None
-        self.has_shifting = self.shifting is not None
-
-        self.extremes = ti.field(dtype, len(EXTREMES))  # over fluid, at the end of the last step
         # sums and clocks: f64 where the backend has it, else f32 (compensated where they run over the whole run)
         has_f64 = backend.has_f64()
         real = ti.f64 if has_f64 else ti.f32
         self.real_sum = real
-        self.power = ti.field(real, ())  # viscous power sum_a m_a v_a . a_visc_a
-        self.moving_walls = physics.has("moving_walls")
-        if self.moving_walls:  # the viscous work of moving walls on the fluid, sum_a sum_(wall w) m_a v_w . a_visc_aw:
-            # in the viscous power, but work, not dissipation (their pressure forces meet the stored energy through
-            # continuity, as a fixed wall's do)
-            self.wall_viscous_power = ti.field(real, ())
-        self.dissipated = Running(real, not has_f64)  # the time integral of the power less the walls' viscous work
+        # the pressure form, the shift's gradient, the wall repulsion, the viscous terms, the body forces
+        self.forces = forces.terms(forces.Context(cfg, physics, self.p, self.kernel, self.grid, self.eos, self.walls,
+                                                  self.viscous, real, not has_f64))
+        self.movers = tuple(term for term in self.forces if term.moves)  # the shift, after the step
+        self.check_crossing = self.crossing is not None
+        self.has_walls = self.walls is not None
+
+        self.extremes = ti.field(dtype, len(EXTREMES))  # over fluid, at the end of the last step
         # delta-SPH changes the stored energy by sum_a m_a (p_a / rho_a^2) D_a: its power and time integral
         self.diffusion_power = ti.field(real, ())
-        self.diffused = Running(real, not has_f64)
-        self.sums = ti.field(real, len(SUMS))
         self.time = Running(real, not has_f64)  # t
-        self.running = {"t": self.time, "dissipated": self.dissipated, "diffused": self.diffused}
-        if self.moving_walls:
-            self.running["wall_work"] = Running(real, not has_f64)
-        if self.has_body_force:  # the work of the body force field, sum_a m_a v_a . f(x_a, t)
-            self.body_power = ti.field(real, ())
-            self.running["body_work"] = Running(real, not has_f64)
-        self.relaxation = Relaxation(cfg.relaxation.interior, self.body, self.p, self.eos, real, self.grid.wrap) \
-            if physics.has("relaxation") else None
+        self.diffused = Running(real, not has_f64)
+        self.running = {"t": self.time, "dissipated": Running(real, not has_f64),  # dissipated: 0 without viscosity
+                        "diffused": self.diffused}
+        for term in self.forces:
+            self.running.update(term.running)
+        self.readouts = {name: field for term in self.forces for name, field in term.readouts.items()}
+        self.sums = ti.field(real, len(SUMS))
+        self.relaxation = Relaxation(cfg.relaxation.interior, ChannelForce(exact_flow(cfg)), self.p, self.eos, real,
+                                     self.grid.wrap) if physics.has("relaxation") else None
         self.has_relaxation = self.relaxation is not None
         if self.has_relaxation:  # the energy the buffer zones put in
             self.running["relaxed"] = Running(real, not has_f64)
@@ -161,34 +139,21 @@ class Solver:
         self.lands = ti.field(ti.i32, ())  # 1: this step lands on t_stop
         self.first_bad = ti.field(ti.i32, ())  # 4 k + quantity of the first non-finite particle k, else 4 n
         # the density terms' fields of the last state (Antuono's renormalised gradient) ride along the force pass
-        extra = {}
-        for term in self.density_terms:
-            extra.update(term.force_accumulator())
-        carried = tuple(pair for term in self.density_terms for pair in term.carried)
-        if self.has_repulsion:
-            extra["phi"] = dtype
-        if self.has_shifting:
-            extra.update(self.shifting.accumulator())
-        if self.moving_walls:
-            extra.update(wall_viscous_power=dtype)
-        if not self.conjugate_pressure:
-            extra.update(p_over_rho2_i=dtype)
+        carried = tuple(pair for term in self.density_terms + self.forces for pair in term.carried)
+        extra = {k: v for term in self.density_terms for k, v in term.force_accumulator().items()}
+        extra.update({k: v for term in self.forces for k, v in term.accumulator().items()})
         # v_i, rho_i (here and in Force): read once per particle, not per pair (LLVM vectorises the pair loops, and
         # reads per pair become gathers)
         self.Continuity = ti.types.struct(s=dtype, v_i=ti.types.vector(cfg.dim, dtype), rho_i=dtype,
                                           **{k: v for term in self.density_terms for k, v in term.accumulator().items()})
-        self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), visc=ti.types.vector(cfg.dim, dtype),
-                                     p_i=dtype, inv_rho_i=dtype, rho_i=dtype, v_i=ti.types.vector(cfg.dim, dtype),
-                                     **extra)
-        self.ParticleSums = ti.types.struct(power=real, wall_energy=real, wall_viscous_power=real, body_power=real)
+        self.Force = ti.types.struct(a=ti.types.vector(cfg.dim, dtype), inv_rho_i=dtype, rho_i=dtype,
+                                     v_i=ti.types.vector(cfg.dim, dtype), **extra)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
         # fields read after a sort before they are recomputed: drho (the next step's density prediction), the
-        # density terms' fields of the last force pass (by the next density pass), and acc after shifting (by the
-        # next step's first kick)
-        self.p.carry((self.p.drho,) + tuple(f for _, f in carried) + ((self.p.acc,) if self.shifting is not None else ()))
+        # terms' fields of the last force pass (by the next density pass), and acc after a shift (by the next
+        # step's first kick)
+        self.p.carry((self.p.drho,) + tuple(f for _, f in carried) + ((self.p.acc,) if self.movers else ()))
         self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
-        if not self.conjugate_pressure:  # p / rho^2 of each particle, for the force pass's symmetric pair
-            self.p_over_rho2 = ti.field(dtype, n)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
         self.state = SavedState(self.p, (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho),
                                          ("mass", self.p.mass), ("kind", self.p.kind), ("acc", self.p.acc),
@@ -214,7 +179,8 @@ class Solver:
             dummy = "free_slip"
             normals = WallNormals(physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid],
                                   physics.support)
-        return AdamiWalls(self.p, self.grid, self.kernel, self.eos, self.gravity, dummy, normals)
+        return AdamiWalls(self.p, self.grid, self.kernel, self.eos, cfg.gravity if physics.has("gravity") else None,
+                          dummy, normals)
 
     # ------------------------------------------------------------ pair terms
     @everywhere
@@ -240,47 +206,15 @@ class Solver:
         f = self.kernel.F(r)  # once per pair: grad_i W_ij = -r_ij f
         for k in ti.static(range(len(self.density_terms))):
             self.density_terms[k].force_pair(i, j, dr, f * self.p.mass[j] * self.p.inv_rho[j], acc)
-        self._pressure(j, dr, r, f, acc)
-        if ti.static(self.has_viscosity):
-            vij = acc.v_i - self.p.vel[j]
-            for k in ti.static(range(len(self.viscous))):
-                acc.visc += self.viscous[k].pair(i, j, dr, r, f, vij)
+        for k in ti.static(range(len(self.forces))):
+            self.forces[k].pair(i, j, dr, r, f, acc)
 
     @ti.func
     def _momentum_wall(self, i, j, dr, r, acc: ti.template()):
         """The pair terms of wall neighbour j."""
         f = self.kernel.F(r)
-        self._pressure(j, dr, r, f, acc)
-        if ti.static(self.has_repulsion):
-            self.repulsion.pair(dr, r, acc)
-        if ti.static(self.has_viscosity):
-            a_wall = dr * 0.0
-            if ti.static(self.wall_friction):
-                vij = acc.v_i - self.walls.viscous_velocity(j)
-                for k in ti.static(range(len(self.viscous))):
-                    a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
-            elif ti.static(self.free_slip_dummy):  # free-slip walls: the terms that interact with them
-                vij = acc.v_i - self.walls.viscous_velocity(j)
-                for k in ti.static(range(len(self.viscous))):
-                    if ti.static(self.viscous[k].at_free_slip_walls):
-                        a_wall += self.viscous[k].wall_pair(i, j, dr, r, f, vij)
-            acc.visc += a_wall
-            if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
-                acc.wall_viscous_power += a_wall.dot(self.p.vel[j])
-
-    @ti.func
-    def _pressure(self, j, dr, r, f, acc: ti.template()):
-        """The pressure pair term of any neighbour j (and its part of the shifting gradient); f = F(r)."""
-        inv_rho_j = self.p.inv_rho[j]
-        grad = -dr * f
-        pair = 0.0 * inv_rho_j
-        if ti.static(self.conjugate_pressure):
-            pair = (acc.p_i + self.eos.pressure(self.p.rho[j])) * acc.inv_rho_i * inv_rho_j
-        else:
-            pair = acc.p_over_rho2_i + self.p_over_rho2[j]
-        if ti.static(self.has_shifting):
-            self.shifting.pair(r, grad, self.p.mass[j] * inv_rho_j, acc)
-        acc.a -= self.p.mass[j] * pair * grad
+        for k in ti.static(range(len(self.forces))):
+            self.forces[k].wall_pair(i, j, dr, r, f, acc)
 
     def _by_kind(self, fluid, wall):
         """A pass's pair body: (fluid body, wall body) where the scene has walls (the grid lists them apart)."""
@@ -312,57 +246,31 @@ class Solver:
 
     @ti.func
     def _force_pass(self):
-        self.power[None] = 0.0
-        if ti.static(self.moving_walls):
-            self.wall_viscous_power[None] = 0.0
-        if ti.static(self.has_repulsion):
-            self.repulsion.energy[None] = 0.0
-        if ti.static(self.has_body_force):
-            self.body_power[None] = 0.0
+        for k in ti.static(range(len(self.forces))):
+            self.forces[k].reset()
         for i in self.p.pos:
             if self.p.kind[i] == FLUID:
-                sums = self._acceleration(i)
-                if ti.static(self.has_body_force):
-                    self.body_power[None] += sums.body_power
-                if ti.static(self.has_viscosity):
-                    self.power[None] += sums.power
-                if ti.static(self.has_repulsion):
-                    if sums.wall_energy > 0.0:
-                        self.repulsion.energy[None] += sums.wall_energy
-                if ti.static(self.moving_walls):
-                    self.wall_viscous_power[None] += sums.wall_viscous_power
+                self._acceleration(i)
 
     @ti.func
     def _acceleration(self, i):
-        """acc_i; returns its viscous power m_i v_i . a_visc_i and wall-repulsion energy m_i phi_i, by name."""
+        """acc_i, at t^(n+1); the terms' sums."""
         rho_i = self.p.rho[i]
-        zero = self.p.pos[i] * 0.0
-        acc = self.Force(a=zero, visc=zero, p_i=self.eos.pressure(rho_i), inv_rho_i=self.p.inv_rho[i], rho_i=rho_i,
-                         v_i=self.p.vel[i])  # L, g, phi: 0
-        if ti.static(not self.conjugate_pressure):
-            acc.p_over_rho2_i = self.p_over_rho2[i]
+        acc = self.Force(a=self.p.pos[i] * 0.0, inv_rho_i=self.p.inv_rho[i], rho_i=rho_i, v_i=self.p.vel[i])
+        for k in ti.static(range(len(self.forces))):
+            self.forces[k].start(i, acc)
         bodies = ti.static(self._by_kind(self._momentum, self._momentum_wall))
         self.grid.for_each_neighbor_buffered(i, self.p.pos, bodies, acc)
         for k in ti.static(range(len(self.density_terms))):
             self.density_terms[k].force_store(i, acc)
-        if ti.static(self.has_shifting):
-            self.shifting.store(i, self.p.mass[i] * acc.inv_rho_i, acc)
-        a = acc.a + acc.visc
-        if ti.static(self.has_gravity):
-            a += self.gravity.value()
-        body_power = 0.0
-        if ti.static(self.has_body_force):  # at t^(n+1), as the positions
-            f = self.body.value(self.p.pos[i], self.time.get() + self.dt_step[None])
-            a += f
-            body_power = self.p.mass[i] * self.p.vel[i].dot(f)
+        t = self.time.get() + self.dt_step[None]
+        a = acc.a
+        for k in ti.static(range(len(self.forces))):
+            a = self.forces[k].acceleration(i, t, acc, a)
+            self.forces[k].store(i, acc)
         self.p.acc[i] = a
-        out = self.ParticleSums(power=self.p.mass[i] * self.p.vel[i].dot(acc.visc), wall_energy=0.0,
-                                wall_viscous_power=0.0, body_power=body_power)
-        if ti.static(self.has_repulsion):
-            out.wall_energy = self.p.mass[i] * acc.phi
-        if ti.static(self.moving_walls):
-            out.wall_viscous_power = self.p.mass[i] * acc.wall_viscous_power
-        return out
+        for k in ti.static(range(len(self.forces))):
+            self.forces[k].gather(i, acc)
 
     @ti.func
     def _sort(self):
@@ -378,13 +286,13 @@ class Solver:
 
     @ti.func
     def _per_particle_factors(self):
-        """1 / rho (and p / rho^2) of every particle, once, for the pair terms of the next pass."""
+        """1 / rho (and the terms' factors: p / rho^2) of every particle, once, for the pair terms of the pass."""
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
             inv_rho = 1.0 / self.p.rho[i]
             self.p.inv_rho[i] = inv_rho
-            if ti.static(not self.conjugate_pressure):
-                self.p_over_rho2[i] = self.eos.pressure(self.p.rho[i]) * inv_rho * inv_rho
+            for k in ti.static(range(len(self.forces))):
+                self.forces[k].factors(i, inv_rho)
 
     # ------------------------------------------------------------ integrator
     @ti.func
@@ -456,13 +364,8 @@ class Solver:
             else:
                 self.time.add(dt)
             self.step_count[None] += 1
-            if ti.static(self.moving_walls):
-                self.dissipated.add(dt * (self.power[None] - self.wall_viscous_power[None]))
-                self.running["wall_work"].add(dt * self.wall_viscous_power[None])
-            else:
-                self.dissipated.add(dt * self.power[None])
-            if ti.static(self.has_body_force):
-                self.running["body_work"].add(dt * self.body_power[None])
+            for k in ti.static(range(len(self.forces))):
+                self.forces[k].integrate(dt)
         if ti.static(self.has_relaxation):
             self.running["relaxed"].add(self.relaxation.energy[None])
             self.relaxation.energy[None] = 0.0
@@ -470,7 +373,8 @@ class Solver:
     @ti.func
     def _shift(self):
         moved = ti.cast(self.dt_step[None] > 0.0, self.p.dtype)  # a step with dt = 0 shifts nothing
-        self.shifting.apply(self.extremes[ti.static(_X["max_speed"])] * moved)
+        for k in ti.static(range(len(self.movers))):
+            self.movers[k].move(self.extremes[ti.static(_X["max_speed"])] * moved)
 
     @ti.func
     def _relax_midpoint(self):
@@ -497,7 +401,7 @@ class Solver:
                  ("integrate", self._drift), *relaxed(self._relax_density), ("neighbours", self._sort),
                  ("forces", self._forces),  # at x^(n+1), rho^(n+1)
                  ("integrate", self._end_kick), *relaxed(self._relax_velocity), ("integrate", self._finish))
-        if self.shifting is not None:
+        if self.movers:
             steps += (("shifting", self._shift), ("neighbours", self._sort))
         return steps
 
@@ -682,19 +586,19 @@ class Solver:
                 v = ti.cast(self.p.vel[i], self.real_sum)
                 rho = ti.cast(self.p.rho[i], self.real_sum)
                 self.sums[ti.static(SUMS.index("kinetic"))] += 0.5 * m * v.norm_sqr()
-                if ti.static(self.has_gravity):
-                    g = ti.cast(self.gravity.value(), self.real_sum)
-                    self.sums[ti.static(SUMS.index("potential"))] -= m * g.dot(ti.cast(self.p.pos[i], self.real_sum))
+                for k in ti.static(range(len(self.forces))):
+                    if ti.static(self.forces[k].has_potential):
+                        self.sums[ti.static(SUMS.index("potential"))] += self.forces[k].potential(i)
                 self.sums[ti.static(SUMS.index("internal"))] += m * self.eos.internal_energy(rho)
                 _raise(self.sums, ti.static(SUMS.index("max_speed")), v.norm())
                 _raise(self.sums, ti.static(SUMS.index("max_density_deviation")),
                        ti.abs(rho - self.eos.rho0) / self.eos.rho0)
         for k in ti.static(range(len(SUMS))):
             row[ti.static(ROW.index(SUMS[k]))] = self.sums[k]
-        row[ti.static(ROW.index("dissipation_power"))] = self.power[None]
-        row[ti.static(ROW.index("wall_energy"))] = 0.0
-        if ti.static(self.has_repulsion):
-            row[ti.static(ROW.index("wall_energy"))] = self.repulsion.energy[None]
+        for name in ti.static(READOUTS):
+            row[ti.static(ROW.index(name))] = 0.0
+            if ti.static(name in self.readouts):
+                row[ti.static(ROW.index(name))] = self.readouts[name][None]
         row[ti.static(ROW.index("deepest"))] = 0.0
         if ti.static(self.check_crossing):
             row[ti.static(ROW.index("deepest"))] = self.crossing.deepest[None]

@@ -16,11 +16,12 @@ from .particles import FLUID, WALL
 
 @ti.data_oriented
 class AdamiWalls:
-    def __init__(self, particles, grid, kernel, eos, gravity, dummy: str | None, normals=None):
-        """dummy: the dummy velocity the viscous terms see, "no_slip", "free_slip" (with ``normals``) or None."""
+    def __init__(self, particles, grid, kernel, eos, g, dummy: str | None, normals=None):
+        """g: gravity (a vector) or None; dummy: the dummy velocity the viscous terms see, "no_slip", "free_slip"
+        (with ``normals``) or None."""
         self.p, self.grid, self.kernel, self.eos = particles, grid, kernel, eos
-        self.gravity = gravity  # BodyForce or None
-        self.has_gravity = gravity is not None
+        self.has_gravity = g is not None
+        self.g = ti.Vector(list(map(float, g))) if self.has_gravity else None
         self.no_slip, self.has_dummy, self.normals = dummy == "no_slip", dummy is not None, normals
         dim, dtype = particles.dim, particles.dtype
         self.v_dummy = ti.Vector.field(dim, dtype, particles.n) if self.has_dummy else None
@@ -48,7 +49,7 @@ class AdamiWalls:
                 if acc.w > 0.0:
                     p_w = acc.pw
                     if ti.static(self.has_gravity):
-                        p_w += self.gravity.value().dot(acc.rw)
+                        p_w += self.g.dot(acc.rw)
                     rho_w = self.eos.density(p_w / acc.w)
                     if ti.static(self.has_dummy):
                         v_w = self._dummy(i, acc.vw / acc.w)
@@ -121,30 +122,6 @@ class WallNormals:
                             n = x * 0.0
                             n[a] = side
         return n
-
-
-@ti.data_oriented
-class WallRepulsion:
-    """Short-range repulsion of fluid particles by wall particles, for where pressure cannot hold fluid off a wall
-    (thin jets and films at p ~ 0). Pair potential per unit mass of the fluid particle (Monaghan 1994's repulsive
-    boundary force in a soft, compact form):
-        phi(r) = K (1 - r / r0)^2 for r < r0 = dx, else 0;   K = strength c0^2,
-        a_f = sum_w 2 K / r0 (1 - r / r0) r_fw / r.
-    Fluid at rest sits dx from the nearest wall particles (dx/2 from the surface), where phi = 0. The force is
-    conservative for fixed wall particles: E_wall = sum_f m_f sum_w phi(r_fw) enters the energy budget.
-    Stiffness 2 K / r0^2: omega dt = 2 C_cfl sqrt(2 strength) (h = 2 dx), far below 2 for strength < 1.
-    """
-
-    def __init__(self, strength: float, c0: float, dx: float, sum_dtype):
-        self.K, self.r0 = strength * c0**2, dx
-        self.energy = ti.field(sum_dtype, ())  # E_wall at the last force pass
-
-    @ti.func
-    def pair(self, dr, r, acc: ti.template()):
-        if r < self.r0:
-            gap = 1.0 - r / self.r0
-            acc.a += 2.0 * self.K / self.r0 * gap * dr / ti.max(r, 1e-6 * self.r0)
-            acc.phi += self.K * gap**2
 
 
 @ti.data_oriented

@@ -37,7 +37,9 @@ def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
 def test_scene_pays_only_for_its_features():
     cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=20"])
     _, solver = make_solver(cfg)
-    assert solver.walls is None and solver.density_terms == () and not solver.has_gravity
+    assert solver.walls is None and solver.density_terms == ()
+    assert [type(term).__module__.rsplit(".", 1)[1] for term in solver.forces] == ["symmetric", "shifting",
+                                                                                 "viscous"]  # no gravity
     cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "density_diffusion.type=molteni",
                                                  "walls.slip=free_slip"])
     _, solver = make_solver(cfg)

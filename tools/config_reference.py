@@ -1,5 +1,6 @@
-"""README's generated tables: the case keys (from the config types, taichi_sph/config/schema.py), the viscous terms
-and the density-diffusion terms (from their registries, taichi_sph/viscosity/ and taichi_sph/diffusion/).
+"""README's generated tables: the case keys (from the config types, taichi_sph/config/schema.py), the viscous terms,
+the pressure-gradient forms and the density-diffusion terms (from their registries, taichi_sph/viscosity/,
+taichi_sph/forces/ and taichi_sph/diffusion/).
 
     python tools/config_reference.py           # print the tables
     python tools/config_reference.py --write   # replace them in README.md
@@ -10,11 +11,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_sph import diffusion  # noqa: E402
+from taichi_sph import diffusion, forces  # noqa: E402
 from taichi_sph.config import reference_markdown  # noqa: E402
 from taichi_sph.viscosity import model_table  # noqa: E402
 
-TABLES = {"case-keys": reference_markdown, "viscous-terms": model_table, "diffusion-terms": diffusion.table}
+TABLES = {"case-keys": reference_markdown, "viscous-terms": model_table, "pressure-forms": forces.pressure_table,
+          "diffusion-terms": diffusion.table}
 
 
 def markers(name: str):

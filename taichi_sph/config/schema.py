@@ -6,6 +6,7 @@ from typing import Annotated as A
 from typing import Any, Literal, Optional
 
 from ..diffusion import REGISTRY as DIFFUSION_TERMS
+from ..forces import PRESSURE as PRESSURE_FORMS
 from ..viscosity import REGISTRY as VISCOSITY_MODELS
 from ..viscosity import bulk as bulk_term
 
@@ -24,6 +25,7 @@ def registered(registry: dict) -> type:
 
 
 DiffusionType = registered(DIFFUSION_TERMS)
+PressureForm = registered(PRESSURE_FORMS)
 
 
 # Each key's meaning and unit is its Annotated text: README's key reference is generated from it.
@@ -237,7 +239,7 @@ class CaseConfig:
     arch: A[Literal["cpu", "gpu", "cuda", "vulkan", "metal"],
             "Taichi backend (gpu: the first GPU backend found)"] = "cpu"
     kernel: KernelConfig = field(default_factory=KernelConfig)
-    pressure_gradient: A[Literal["symmetric", "conjugate"],
+    pressure_gradient: A[PressureForm,
                          "p_a/rho_a^2 + p_b/rho_b^2, or (p_a + p_b)/(rho_a rho_b): the energy-conserving pair"] \
         = "symmetric"
     gravity: A[Optional[list[float]], "body force per unit mass (m/s^2); null for none"] = None

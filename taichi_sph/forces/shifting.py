@@ -9,13 +9,23 @@ which keeps the pressure and viscous operators accurate in long runs; the fields
 (the shift is O(Ma h) per step)."""
 import taichi as ti
 
-from .particles import FLUID
+from ..particles import FLUID
+from .base import Term
+
+
+def make(ctx):
+    if not ctx.physics.has("shifting"):
+        return None
+    cfg = ctx.cfg
+    return Shifting(cfg.shifting.R, cfg.shifting.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, ctx.particles, ctx.grid,
+                    ctx.kernel)
 
 
 @ti.data_oriented
-class Shifting:
+class Shifting(Term):
     """The pair sums ride along the force pass (same positions and densities: the shift comes after the last
-    kick); the shift itself is one loop after it, when max |v| of the new velocities is known."""
+    kick); the shift itself is one loop after it (``move``), when max |v| of the new velocities is known."""
+    moves = True
 
     def __init__(self, R: float, n: int, cfl: float, c0: float, dx: float, particles, grid, kernel):
         self.R, self.n, self.cfl, self.c0, self.dx = R, n, cfl, c0, dx
@@ -28,23 +38,24 @@ class Shifting:
         return dict(shift_g=ti.types.vector(self.p.dim, self.p.dtype), shift_w=self.p.dtype)
 
     @ti.func
-    def pair(self, r, grad, volume, acc: ti.template()):
-        """Add neighbour j: grad = grad_i W_ij, volume = V_j."""
+    def pair(self, i, j, dr, r, f, acc: ti.template()):
+        """Add neighbour j (fluid or wall): grad_i W_ij = -r_ij f, V_j."""
         w = self.kernel.W(r)
-        acc.shift_g += (1.0 + self.R * (w / self.kernel.W(self.dx)) ** self.n) * grad * volume
+        volume = self.p.mass[j] * self.p.inv_rho[j]
+        acc.shift_g += (1.0 + self.R * (w / self.kernel.W(self.dx)) ** self.n) * (-dr * f) * volume
         acc.shift_w += w * volume
 
     @ti.func
-    def store(self, i, volume_i, acc: ti.template()):
+    def store(self, i, acc: ti.template()):
         """Keep particle i's gradient sum for the shift, or 0 near a free surface (sum_j V_j W_ij < 0.95, with
         its own W(0) V_i)."""
         g = acc.shift_g * 0.0
-        if acc.shift_w + self.kernel.W(0.0) * volume_i >= 0.95:
+        if acc.shift_w + self.kernel.W(0.0) * (self.p.mass[i] * acc.inv_rho_i) >= 0.95:
             g = acc.shift_g
         self.gradient[i] = g
 
     @ti.func
-    def apply(self, max_speed):
+    def move(self, max_speed):
         """Shift every fluid particle by the rule above (max_speed = 0: no shift); a loop of the calling kernel."""
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):

@@ -1,0 +1,93 @@
+"""The viscous terms of a case (``viscosity``: its model's term and its addons', ``viscosity/``) in the force pass:
+
+    a_visc_i = sum_terms [sum_(fluid j) a_ij(v_i - v_j) + sum_(wall w) a_iw(v_i - v~_w)],
+
+with v~_w the wall's dummy velocity (``walls.py``): at no-slip walls every term, at free-slip walls the terms that
+ask for it (``Term.at_free_slip_walls``). The viscous power P = sum_i m_i v_i . a_visc_i is read as
+``dissipation_power``; its time integral less the work of moving walls, int (P - P_w) dt with
+P_w = sum_i m_i sum_w v_w . a_iw, is ``dissipated`` (<= 0 as summed; the diagnostics report minus it), and
+int P_w dt is ``wall_work`` (a moving wall's viscous force does work, not dissipation).
+"""
+import taichi as ti
+
+from ..running import Running
+from .base import Term
+
+
+def make(ctx):
+    return Model(ctx) if ctx.viscous else None
+
+
+@ti.data_oriented
+class Model(Term):
+    def __init__(self, ctx):
+        self.terms, self.walls, self.p = ctx.viscous, ctx.walls, ctx.particles
+        walls = self.walls
+        self.no_slip = walls is not None and walls.no_slip
+        self.free_slip = walls is not None and walls.has_dummy and not walls.no_slip
+        self.moving_walls = ctx.physics.has("moving_walls")
+        self.real = ctx.real
+        self.power = ti.field(ctx.real, ())
+        self.dissipated = Running(ctx.real, ctx.compensated)
+        if self.moving_walls:
+            self.wall_power = ti.field(ctx.real, ())
+            self.wall_work = Running(ctx.real, ctx.compensated)
+
+    def accumulator(self) -> dict:
+        vector = ti.types.vector(self.p.dim, self.p.dtype)
+        return dict(visc=vector, **({"wall_viscous_power": self.p.dtype} if self.moving_walls else {}))
+
+    @property
+    def running(self) -> dict:
+        return {"dissipated": self.dissipated, **({"wall_work": self.wall_work} if self.moving_walls else {})}
+
+    @property
+    def readouts(self) -> dict:
+        return {"dissipation_power": self.power}
+
+    @ti.func
+    def pair(self, i, j, dr, r, f, acc: ti.template()):
+        vij = acc.v_i - self.p.vel[j]
+        for k in ti.static(range(len(self.terms))):
+            acc.visc += self.terms[k].pair(i, j, dr, r, f, vij)
+
+    @ti.func
+    def wall_pair(self, i, j, dr, r, f, acc: ti.template()):
+        a_wall = dr * 0.0
+        if ti.static(self.no_slip):
+            vij = acc.v_i - self.walls.viscous_velocity(j)
+            for k in ti.static(range(len(self.terms))):
+                a_wall += self.terms[k].wall_pair(i, j, dr, r, f, vij)
+        elif ti.static(self.free_slip):
+            vij = acc.v_i - self.walls.viscous_velocity(j)
+            for k in ti.static(range(len(self.terms))):
+                if ti.static(self.terms[k].at_free_slip_walls):
+                    a_wall += self.terms[k].wall_pair(i, j, dr, r, f, vij)
+        acc.visc += a_wall
+        if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
+            acc.wall_viscous_power += a_wall.dot(self.p.vel[j])
+
+    @ti.func
+    def acceleration(self, i, t, acc: ti.template(), a):
+        return a + acc.visc
+
+    @ti.func
+    def reset(self):
+        self.power[None] = 0.0
+        if ti.static(self.moving_walls):
+            self.wall_power[None] = 0.0
+
+    @ti.func
+    def gather(self, i, acc: ti.template()):
+        m = self.p.mass[i]
+        self.power[None] += ti.cast(m * self.p.vel[i].dot(acc.visc), self.real)
+        if ti.static(self.moving_walls):
+            self.wall_power[None] += ti.cast(m * acc.wall_viscous_power, self.real)
+
+    @ti.func
+    def integrate(self, dt):
+        if ti.static(self.moving_walls):
+            self.dissipated.add(dt * (self.power[None] - self.wall_power[None]))
+            self.wall_work.add(dt * self.wall_power[None])
+        else:
+            self.dissipated.add(dt * self.power[None])
