@@ -1,6 +1,6 @@
 """A case ready to run: the validated config and the preconditions of the physics behind it (what each probe
-needs, the shortest periodic axis the neighbour grid can wrap, the buffer zones' reach), checked when the case is loaded, so that
-``taichi-sph check`` rejects whatever ``run`` would, with ``FILE:LINE: key.path: what``."""
+needs, the shortest periodic axis the neighbour grid can wrap, the buffer zones' reach), checked when the case is
+loaded, so that ``taichi-sph check`` rejects whatever ``run`` would, with ``FILE:LINE: key.path: what``."""
 from . import config
 from .kernels import Q_MAX
 from .neighbors import SKIN, can_wrap, min_periodic_length

@@ -42,7 +42,8 @@ def parser() -> argparse.ArgumentParser:
     ver = sub.add_parser("verify", help="apply each viscous term to an analytic field: error table with orders")
     ver.add_argument("--dim", type=int, nargs="+", default=[2], choices=[2, 3])
     ver.add_argument("--models", nargs="+", help=f"default: all ({', '.join(samples())})")
-    ver.add_argument("--resolutions", type=int, nargs="+", help="nx per side (default 32 64 128 in 2-D, 16 24 32 in 3-D)")
+    ver.add_argument("--resolutions", type=int, nargs="+",
+                     help="nx per side (default 32 64 128 in 2-D, 16 24 32 in 3-D)")
     ver.add_argument("--h-over-dx", type=float, help="default 4 in 2-D, 2 in 3-D")
     ver.add_argument("--perturb", type=float, default=0.0, help="random lattice displacement, in dx")
     ver.add_argument("--density-wave", type=float, help="amplitude A of rho = rho0 (1 + A sin(2 pi x)) "

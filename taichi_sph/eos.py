@@ -1,4 +1,5 @@
-"""Seed state equation ``p = c0^2 (rho - rho0) + p_b`` and its internal energy."""
+"""Seed state equation ``p = c0^2 (rho - rho0) + p_b`` and its internal energy: the one place it is written; its
+pressure and density work in Taichi kernels and on numpy arrays alike (``ti.pyfunc``)."""
 import taichi as ti
 
 
@@ -7,11 +8,11 @@ class StateEquation:
     def __init__(self, rho0: float, c0: float, p_b: float):
         self.rho0, self.c0, self.p_b = rho0, c0, p_b
 
-    @ti.func
+    @ti.pyfunc
     def pressure(self, rho):
         return self.c0**2 * (rho - self.rho0) + self.p_b
 
-    @ti.func
+    @ti.pyfunc
     def density(self, p):
         return self.rho0 + (p - self.p_b) / self.c0**2
 

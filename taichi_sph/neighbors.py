@@ -127,7 +127,8 @@ class CellGrid:
         """Periodic axes: bring x back into [lo, lo + length)."""
         for d in ti.static(range(self.dim)):
             if ti.static(self.periodic[d]):
-                x[d] = self.lo[d] + (x[d] - self.lo[d]) - self.length[d] * ti.floor((x[d] - self.lo[d]) / self.length[d])
+                offset = x[d] - self.lo[d]
+                x[d] = self.lo[d] + offset - self.length[d] * ti.floor(offset / self.length[d])
         return x
 
     @ti.func

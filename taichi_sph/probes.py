@@ -192,7 +192,8 @@ class ChannelProbe:
         y, u, exact = self.profile
         with open(self.folder / "profile.csv", "w") as f:
             f.write("y,u,u_exact\n" + "".join(f"{a:.8g},{b:.8g},{c:.8g}\n" for a, b, c in zip(y, u, exact)))
-        return {"profile_error_final": self.errors[-1], "profile_error_max": float(np.max(self.errors[1:] or self.errors)),
+        return {"profile_error_final": self.errors[-1],
+                "profile_error_max": float(np.max(self.errors[1:] or self.errors)),
                 "u_max_exact": self.u_max}
 
 
@@ -255,7 +256,7 @@ class ChannelDecayProbe:
 
     def __init__(self, cfg, solver, folder, resume):
         self.flow, (self.lo, self.hi) = exact_flow(cfg), cfg.probes.channel_decay.interior
-        self.pressure, eff = solver.pressure, solver.physics.effective
+        self.pressure, eff = solver.eos.pressure, solver.physics.effective
         self.model_ratio = eff.lam / eff.mu if eff is not None and eff.mu > 0 else None
         self.log, self.rows = _log_with_rows(folder / "channel_decay.csv", resume)
 

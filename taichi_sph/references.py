@@ -86,7 +86,8 @@ def poiseuille(y, t: float, F: float, nu: float, L: float, terms: int = 200):
     u = F / (2.0 * nu) * y * (L - y)
     for n in range(terms):
         k = 2 * n + 1
-        u -= 4.0 * F * L**2 / (nu * np.pi**3 * k**3) * np.sin(np.pi * y * k / L) * np.exp(-(k * np.pi / L) ** 2 * nu * t)
+        u -= 4.0 * F * L**2 / (nu * np.pi**3 * k**3) * np.sin(np.pi * y * k / L) * \
+            np.exp(-(k * np.pi / L) ** 2 * nu * t)
     return u
 
 

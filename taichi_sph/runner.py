@@ -148,7 +148,7 @@ class Run:
     def _checkpoint(self, name: str) -> Path:
         path = self.folder / "snapshots" / name
         state = self.solver.checkpoint()
-        state["p"] = self.solver.pressure(state["rho"])
+        state["p"] = self.solver.eos.pressure(state["rho"])
         output.write_snapshot(path, {**state, "frame_count": self.frame_count, "snap_count": self.snap_count,
                                      "next_frame": self.frames.next, "next_snapshot": self.snaps.next,
                                      "next_gauge_row": self.gauge_rows.next})
@@ -265,7 +265,7 @@ class Run:
             state = solver.last_good()
             if state is not None:
                 output.write_snapshot(self.folder / "snapshots" / "last_good.npz",
-                                      {**state, "p": solver.pressure(state["rho"])})
+                                      {**state, "p": solver.eos.pressure(state["rho"])})
         else:
             saved = self._checkpoint("final.npz" if status == "done" else "interrupted.npz")
         metrics = {"case": cfg.name, "viscous_model": cfg.viscosity.model, "dim": cfg.dim, "dx": cfg.dx,

@@ -19,6 +19,7 @@ import numpy as np
 
 from .body_force import exact_flow
 from .config import CaseConfig, ConfigError
+from .eos import StateEquation
 from .particles import FLUID, WALL
 from .resolved import Solid, fluid_span, lattice_axes, resolve
 
@@ -144,7 +145,7 @@ def build(cfg: CaseConfig) -> Scene:
     if cfg.initial.type == "decelerating_channel":
         fluid, mass_f = channel_lattice(cfg, fluid)
     p, vel = _initial(cfg, fluid, tops, lo, hi)
-    rho_f = rho0 + (p - cfg.fluid.p_b) / cfg.fluid.c0**2
+    rho_f = _state_equation(cfg).density(p)
     pos = np.concatenate([fluid, walls])
     rho = np.concatenate([rho_f, np.full(len(walls), rho0)])
     vel = np.concatenate([vel, wall_vel])
@@ -197,6 +198,10 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
     elif init.type == "decelerating_channel":
         flow = exact_flow(cfg)
         vel[:, 0] = flow.velocity(x[:, 0], x[:, 1], 0.0)
-        p = p_b + cfg.fluid.c0**2 * (flow.density(x[:, 0]) - rho0)
+        p = _state_equation(cfg).pressure(flow.density(x[:, 0]))
     return p, vel
 
+
+
+def _state_equation(cfg) -> StateEquation:
+    return StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)

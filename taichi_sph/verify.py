@@ -61,7 +61,8 @@ def viscous_acceleration(cfg, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray 
     moving with ``vel`` (rho = rho0 unless given: then the pressure force vanishes). Also returns the dissipation
     power."""
     solver = _solver(cfg, pos, vel, rho)
-    return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective, float(solver.readouts["dissipation_power"][None])
+    power = float(solver.readouts["dissipation_power"][None])
+    return solver.p.pos.to_numpy(), solver.p.acc.to_numpy(), solver.physics.effective, power
 
 
 def _solver(cfg, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray | None):

@@ -29,7 +29,7 @@ def color_values(cfg, solver, state, field: str, value_range=None):
     if field == "speed":
         values, unit, default = np.linalg.norm(state["vel"], axis=1), "m/s", (0.0, u)
     elif field == "pressure":
-        values, unit, default = solver.pressure(state["rho"]), "Pa", (0.0, cfg.fluid.rho0 * u**2)
+        values, unit, default = solver.eos.pressure(state["rho"]), "Pa", (0.0, cfg.fluid.rho0 * u**2)
     elif field == "density":
         values, unit, default = state["rho"], "kg/m^3", (0.99 * cfg.fluid.rho0, 1.01 * cfg.fluid.rho0)
     else:

@@ -86,7 +86,8 @@ def steps(case, sets, n=30):
 
 
 def test_a_registered_pressure_form_runs_a_wall_case_as_the_built_in_one(toys):
-    (toy, _), (built_in, _), (doubled, _) = (steps("dam_break.yaml", ["params.a_over_dx=12", f"pressure_gradient={form}"])
+    (toy, _), (built_in, _), (doubled, _) = (steps("dam_break.yaml", ["params.a_over_dx=12",
+                                                                      f"pressure_gradient={form}"])
                                              for form in ("toy", "symmetric", "doubled"))
     for name in ("pos", "vel", "rho", "acc"):
         assert np.array_equal(toy[name], built_in[name]), name

@@ -1,7 +1,6 @@
 """Pressure and height gauges: Shepard pressure at points (NaN where dry), the free surface above vertical lines,
 at the diagnostics rows or at a rate of their own, and the residual dam-break column against Martin & Moyce."""
 import numpy as np
-import pytest
 
 from taichi_sph.output import read_csv
 
@@ -39,7 +38,8 @@ def test_gauges_in_a_tank_at_rest_read_hydrostatics(tmp_path):
 def test_gauges_write_at_every_diagnostics_row_by_default(tmp_path):
     result = run_case("hydrostatic_tank", tmp_path, "time.end=0.05", "probes.pressure=[{name: P, position: [H, 0.1]}]",
                       *QUIET)
-    assert np.array_equal(read_csv(result.folder / "pressure.csv")["t"], read_csv(result.folder / "diagnostics.csv")["t"])
+    rows = read_csv(result.folder / "diagnostics.csv")
+    assert np.array_equal(read_csv(result.folder / "pressure.csv")["t"], rows["t"])
 
 
 def test_residual_column_at_the_back_wall_follows_martin_moyce_with_free_slip_walls(tmp_path):

@@ -31,7 +31,7 @@ def test_depth_inside_wall_material():
         pos[probe] = x
         solver.p.pos.from_numpy(pos)
         solver.crossing.deepest[None] = 0.0
-        solver.dt_step[None] = 0.0
+        solver.timeline.dt_step[None] = 0.0
         run_phase(solver, solver._drift)  # the check runs after every drift; dt = 0 moves nothing
         found = solver.crossing.crossed()
         return None if found is None else found[1] / dx

@@ -27,6 +27,7 @@ fi
 
 case "$what" in
   run) exec .venv/bin/taichi-sph run cases/dam_break.yaml "$@" ;;
-  test) exec .venv/bin/python -m pytest -q -n auto --maxprocesses 4 "$@" ;;  # one worker a core (pytest-xdist)
+  test) .venv/bin/ruff check -q . && exec .venv/bin/python -m pytest -q -n auto --maxprocesses 4 "$@" ;;  # lint, then
+    # the tests, one worker a core (pytest-xdist)
   *) echo "usage: bash tools/quickstart.sh run|test [args]" >&2; exit 2 ;;
 esac

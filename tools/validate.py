@@ -193,7 +193,8 @@ def main():
 
 def write_index(report: Path, rows, full: bool) -> None:
     lines = [f"# taichi-sph validation ({'full' if full else 'quick'} resolution)", "",
-             "| check | model | resolution | metric | value | reference | pass | wall s |", "|---|---|---|---|---|---|---|---|"]
+             "| check | model | resolution | metric | value | reference | pass | wall s |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         c, m = r["check"], r["metrics"]
         lines.append(f"| {c.name} | {m['viscous_model']} | {r['resolution']} | {c.metric} | {r['value']:.4g} | "

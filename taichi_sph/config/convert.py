@@ -51,7 +51,8 @@ def convert(tp, value, path: str, names: dict[str, float]):
         return value
     if origin is Literal:
         if value not in typing.get_args(tp):
-            raise ConfigError(f"{path}: expected {describe(tp)}, got {value!r}{suggest(str(value), map(str, typing.get_args(tp)))}")
+            hint = suggest(str(value), map(str, typing.get_args(tp)))
+            raise ConfigError(f"{path}: expected {describe(tp)}, got {value!r}{hint}")
         return value
     if origin is list:
         if not isinstance(value, list):

@@ -216,7 +216,8 @@ class ProbesConfig:
     elliptical_drop: A[bool, "semi-axes against the Monaghan 1994 ODE (semi_axes.csv)"] = False
     channel_decay: A[Optional[ChannelDecayProbe], "decelerating channel: interior kinetic energy and velocity "
                      "error against body_force's exact flow (channel_decay.csv), the fitted decay rate"] = None
-    standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (Morris: 2 nu k^2; geometry.fluid.0.wave)"] = False
+    standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (Morris: 2 nu k^2; "
+                           "geometry.fluid.0.wave)"] = False
     pressure: A[list[PressureGauge], "point pressure gauges: Shepard sums over fluid particles, NaN where dry "
                 "(pressure.csv)"] = field(default_factory=list)
     height: A[list[HeightGauge], "free-surface elevation gauges: the highest point of the line where the fluid "

@@ -8,7 +8,8 @@ import taichi as ti
 
 from .base import Row, Term
 
-ROW = Row("`delta h c0 sum_j 2 (rho_j - rho_i) F V_j`: smooths the density; at a free surface not zero for a hydrostatic density",
+ROW = Row("`delta h c0 sum_j 2 (rho_j - rho_i) F V_j`: smooths the density; at a free surface not zero for a "
+          "hydrostatic density",
           "Molteni & Colagrossi 2009")
 
 

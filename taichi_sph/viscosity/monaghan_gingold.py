@@ -12,14 +12,13 @@ import taichi as ti
 from .base import Row, Term
 from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
-from .physical import check_shear as check
+from .physical import check_shear as check  # noqa: F401 (the contract, base.py)
 from .physical import over_rho, shear_effective
 
 ROW = Row("`nu` or `mu`, optional `bulk`", "Monaghan-Gingold 1983 with K = 2 (n + 2): "
-          "`mu lap(v) + 2 mu grad(div v)`; K is the continuum value, and at h = 2 dx the lattice sum misses the "
-          "limit by ~2 % for every dx (verify --h-over-dx 2: 2.1 / 1.9 % at nx = 80 / 160): the lattice's "
-          "moment sum_b V_b x^4 F / r^2 is 0.759 and sum_b V_b x^2 y^2 F / r^2 0.240 against 3/4 and 1/4 (anisotropic: "
-          "no scalar K fixes it; 0.752 / 0.248 at h = 3 dx). Use h >= 3 dx (Poiseuille 3.6-3.8 % -> 0.9-1.1 %)", "mu", "linear and angular momentum")
+          "`mu lap(v) + 2 mu grad(div v)`; K is the continuum value, which a lattice at h = 2 dx misses (its moments "
+          "sum_b V_b x^4 F / r^2 and sum_b V_b x^2 y^2 F / r^2 are off 3/4 and 1/4 unequally, so no scalar K fixes "
+          "it): use h >= 3 dx", "mu", "linear and angular momentum")
 
 LAMBDA_OVER_MU = 1.0  # the second viscosity its continuum limit implies
 

@@ -13,7 +13,7 @@ import taichi as ti
 from .base import Row, Term
 from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
-from .physical import check_shear as check
+from .physical import check_shear as check  # noqa: F401 (the contract, base.py)
 from .physical import over_rho, shear_effective
 
 ROW = Row("`nu` or `mu`", "Morris et al. 1997: `mu lap(v)`, the incompressible viscous term", "behaves as -mu",
