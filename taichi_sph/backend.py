@@ -4,6 +4,7 @@ CUDA); elsewhere the solver's running sums are compensated f32 sums and ``precis
 """
 import gc
 import math
+from dataclasses import dataclass
 
 import taichi as ti
 from taichi.lang import impl
@@ -45,23 +46,42 @@ def init(arch: str, precision: str) -> None:
                            f"(or arch: cpu)")
 
 
-# The loop policy: what a loop's size and the backend decide, in one place.
-# Below SERIAL_BELOW elements the light loops of a step (kicks, drifts, sort, reorder) run serially on the calling
-# thread of the CPU backend: a parallel CPU loop costs a thread-pool round trip (tens of microseconds) whatever its
-# size (tools/bench.py: serial pays at 1e4 particles, not at 1e5). On a GPU backend no loop runs serially: one
-# GPU thread is slow, and Mesa's software Vulkan (lavapipe) ends every loop of a shader invocation after 65 535
-# iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS), with no error.
-SERIAL_BELOW = 30000
-
-
 def on_cpu() -> bool:
     """The running Taichi backend is the CPU."""
     return impl.current_cfg().arch == ti.cpu
 
 
-def serial(n: int) -> bool:
-    """A light loop over n elements runs serially (``ti.loop_config(serialize=serial(n))``)."""
-    return on_cpu() and n < SERIAL_BELOW
+@dataclass
+class LoopPolicy:
+    """How loops run, from their size and the backend: the CPU tuning, in one place (``POLICY``).
+
+    - ``serial_below``: below it the light loops of a step (kicks, drifts, sort, reorder) run serially on the
+      calling thread of the CPU backend, where a parallel loop costs a thread-pool round trip whatever its size
+      (tools/bench.py). On a GPU backend no loop runs serially: one GPU thread is slow, and Mesa's software Vulkan
+      (lavapipe) ends every loop of a shader invocation after 65 535 iterations in all
+      (LP_MAX_TGSI_LOOP_ITERATIONS), with no error.
+    - ``buffer_max``: the largest neighbour buffer kept on the stack (CPU only: ``neighbors.py``).
+    - ``branchless``: a scan calls a body marked ``everywhere`` for every candidate, with no branch on the
+      distance; False: for the neighbours only, as any other body (the reference the marks are tested against).
+    """
+    serial_below: int = 30000
+    buffer_max: int = 256
+    branchless: bool = True
+
+    def serial(self, n: int) -> bool:
+        """A light loop over n elements runs serially (``ti.loop_config(serialize=serial(n))``)."""
+        return on_cpu() and n < self.serial_below
+
+    def buffered(self, capacity: int) -> bool:
+        """A neighbour buffer of ``capacity`` entries is kept."""
+        return on_cpu() and capacity <= self.buffer_max
+
+    def everywhere(self, body) -> bool:
+        """The scans call ``body`` for every candidate."""
+        return self.branchless and getattr(body, "everywhere", False)
+
+
+POLICY = LoopPolicy()
 
 
 def chunk_length(n: int) -> int:

@@ -22,7 +22,6 @@ from .particles import FLUID
 
 SKIN = 0.05  # cells are (support + SKIN h) / 2 wide or more: the density pass at x^(n+1/2) uses the lists of x^n
 REACH = 2  # cells per support radius: a particle's neighbours lie within REACH cells of its own
-BUFFER_MAX = 256  # the largest neighbour buffer kept on the stack; above it the body runs inside the scan
 
 
 def cells_along(length: float, support: float, skin: float) -> int:
@@ -46,8 +45,12 @@ def everywhere(body):
     return body
 
 
-def _everywhere(body) -> bool:
-    return getattr(body, "everywhere", False)
+def _keeps(kind: str):
+    """Mark a buffer's keep body: the scan keeps a contiguous range of ``kind`` neighbours without a branch."""
+    def mark(body):
+        body.keeps = kind
+        return body
+    return mark
 
 
 def _given(bodies) -> list:
@@ -66,7 +69,7 @@ class CellGrid:
         ``kind``: the particles' kinds, to list fluid (FLUID) and wall particles apart, or None."""
         self.dim, self.n, self.real, self.kind = dim, n_particles, real, kind
         self.split = kind is not None
-        self.serial = backend.serial(n_particles)  # the sort's light loops
+        self.serial = backend.POLICY.serial(n_particles)  # the sort's light loops
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
         self.reach = REACH
@@ -96,8 +99,7 @@ class CellGrid:
         ball = math.pi if dim == 2 else 4.0 * math.pi / 3.0
         lattice = ball * (support / buffer_spacing)**dim if buffer_spacing else 0.0  # neighbours on a lattice
         self.capacity = int(2.0 * lattice) + 16
-        self.buffered = self.split and bool(buffer_spacing) and self.capacity <= BUFFER_MAX and \
-            backend.on_cpu()
+        self.buffered = self.split and bool(buffer_spacing) and backend.POLICY.buffered(self.capacity)
         if self.buffered:
             self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32),
                                           r2=ti.types.vector(self.capacity, real), fluid=ti.i32, walls=ti.i32,
@@ -242,6 +244,7 @@ class CellGrid:
         else:
             self.around(i, pos[i], pos, bodies, acc)
 
+    @_keeps("fluid")
     @ti.func
     def _keep_fluid(self, i, j, dr, r, kept: ti.template()):
         if kept.fluid + kept.walls < self.capacity:
@@ -251,6 +254,7 @@ class CellGrid:
         else:
             kept.beyond += 1
 
+    @_keeps("walls")
     @ti.func
     def _keep_wall(self, i, j, dr, r, kept: ti.template()):
         if kept.fluid + kept.walls < self.capacity:
@@ -323,9 +327,9 @@ class CellGrid:
 
     @ti.func
     def _scan(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
-        if ti.static(body == self._keep_fluid or body == self._keep_wall):
+        if ti.static(hasattr(body, "keeps")):
             if acc.fluid + acc.walls + last - first <= self.capacity:
-                self._keep_all(i, xi, pos, first, last, ti.static(body == self._keep_wall), acc)
+                self._keep_all(i, xi, pos, first, last, ti.static(body.keeps == "walls"), acc)
             else:
                 self._scan_each(i, xi, pos, first, last, body, acc)
         else:
@@ -333,7 +337,7 @@ class CellGrid:
 
     @ti.func
     def _scan_each(self, i, xi, pos: ti.template(), first, last, body: ti.template(), acc: ti.template()):
-        if ti.static(_everywhere(body)):
+        if ti.static(backend.POLICY.everywhere(body)):
             for j in range(first, last):
                 dr = xi - pos[j]
                 body(i, j, dr, ti.sqrt(dr.norm_sqr()), acc)

@@ -18,7 +18,7 @@ class Particles:
 
     def __init__(self, n: int, dim: int, dtype):
         self.n, self.dim, self.dtype = n, dim, dtype
-        self.serial = backend.serial(n)  # light loops: ti.loop_config(serialize=self.serial)
+        self.serial = backend.POLICY.serial(n)  # light loops: ti.loop_config(serialize=self.serial)
         self.pos = ti.Vector.field(dim, dtype, n)
         self.vel = ti.Vector.field(dim, dtype, n)
         self.rho = ti.field(dtype, n)

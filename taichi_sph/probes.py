@@ -132,7 +132,7 @@ class AcousticDecayProbe:
 
     def finish(self):
         t, E = np.array(self.t), np.array(self.E)
-        rate = -0.5 * np.polyfit(t, np.log(E), 1)[0]
+        rate = -0.5 * growth_rate(t, E)
         return {"gamma_measured": float(rate), "gamma_expected": float(self.expected),
                 "gamma_relative_error": float(abs(rate - self.expected) / self.expected)}
 
@@ -229,7 +229,7 @@ class TaylorGreenProbe:
         self.log.close()
         t = np.array([r["t"] for r in self.rows])
         e = np.array([r["kinetic"] for r in self.rows])
-        fitted = -0.5 * np.polyfit(t, np.log(e), 1)[0]
+        fitted = -0.5 * growth_rate(t, e)
         return {"l1_velocity_error": self.rows[-1]["l1"], "linf_velocity_error": self.rows[-1]["linf"],
                 "decay_rate_fitted": float(fitted), "decay_rate_exact": self.rate,
                 "decay_rate_relative_error": float(abs(fitted - self.rate) / self.rate)}
@@ -284,12 +284,12 @@ class ChannelDecayProbe:
         self.log.close()
         col = {key: np.array([r[key] for r in self.rows]) for key in self.rows[0]}
         t, exact = col["t"], 2.0 * self.flow.decay
-        rate = exact - np.polyfit(t, np.log(col["kinetic"] / col["kinetic_exact"]), 1)[0]
+        rate = exact - growth_rate(t, col["kinetic"] / col["kinetic_exact"])
         late = t >= 0.5 * t[-1]
         slope = col["dp_dot_bulk"][late].sum() / col["bulk_sq"][late].sum()
         return {"decay_rate": float(rate), "decay_rate_exact": float(exact),
                 "decay_rate_relative_error": float(abs(rate - exact) / exact),
-                "decay_rate_direct": float(-np.polyfit(t, np.log(col["kinetic"]), 1)[0]),
+                "decay_rate_direct": float(-growth_rate(t, col["kinetic"])),
                 "l2_velocity_error": float(col["l2_velocity_error"][-1]),
                 "l2_velocity_error_max": float(col["l2_velocity_error"].max()),
                 "second_viscosity_ratio": float((self.flow.lam + slope) / self.flow.nu),
@@ -363,7 +363,7 @@ class StandingWaveProbe:
         peaks = [k for k in range(1, len(E) - 1) if E[k] >= E[k - 1] and E[k] > E[k + 1] and t[k] > self.period]
         out = {"energy_decay_expected": self.expected, "wave_period": self.period, "kinetic_peaks": len(peaks)}
         if len(peaks) >= 3:
-            rate = -np.polyfit(t[peaks], np.log(E[peaks]), 1)[0]
+            rate = -growth_rate(t[peaks], E[peaks])
             out.update(energy_decay_measured=float(rate),
                        energy_decay_relative_error=float(abs(rate - self.expected) / self.expected))
         return out
@@ -482,6 +482,12 @@ PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay"
           "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe,
           "channel_decay": ChannelDecayProbe, "standing_wave": StandingWaveProbe, "pressure": PressureProbe,
           "height": HeightProbe}
+
+
+def growth_rate(t, y) -> float:
+    """The exponential rate of y(t), the least-squares slope of log y against t (y ~ exp(rate t)): an energy
+    decaying at rate 2 gamma is an amplitude decaying at gamma."""
+    return float(np.polyfit(t, np.log(y), 1)[0])
 
 
 def _log_with_rows(path, resume: bool):

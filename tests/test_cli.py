@@ -66,7 +66,7 @@ def test_bad_input_is_one_clear_line(tmp_path):
 
 def test_the_eta_leaves_out_the_start_up():
     from taichi_sph.runner import _progress
-    from taichi_sph.solver import Clock
+    from taichi_sph.clock import Clock
     cfg = config.load(CASES / "dam_break.yaml")  # time.end = 0.5
     clock = Clock(t=0.2, reached=False, steps=200, dt=1e-3, dt_limit="cfl", dt0=1e-3)
     assert "ETA" not in _progress(clock, cfg, 7032, 30.0, 200, None, 30.0)  # no pace measured yet

@@ -75,7 +75,7 @@ def test_coincident_particles_give_finite_forces(case, partner):
     other = np.flatnonzero(kind == partner)
     pos[fluid[0]] = pos[other[1] if partner == FLUID else other[0]]
     solver.p.pos.from_numpy(pos)
-    run_phase(solver, solver._forces)
+    run_phase(solver, solver.passes.force_pass)
     assert np.isfinite(solver.p.acc.to_numpy()).all()
 
 
