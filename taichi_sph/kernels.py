@@ -1,6 +1,6 @@
 """Smoothing kernels W(r, h) and F(r) = -(1/r) dW/dr (so grad W = -r F), as Taichi functions.
 
-``grad_a W_ab = -r_ab F(r_ab)`` (PHYSICS.md). Support radius ``R = q_max h``. Normalisation constants:
+``grad_a W_ab = -r_ab F(r_ab)`` (docs/method.md). Support radius ``R = q_max h``. Normalisation constants:
 - Wendland C2 (Wendland 1995; Dehnen & Aly 2012 form), q_max = 2:
   ``W = a_n (1 - q/2)^4 (2q + 1)``, a_2 = 7/(4 pi h^2), a_3 = 21/(16 pi h^3).
 - Cubic spline (Monaghan & Lattanzio 1985), q_max = 2: a_2 = 10/(7 pi h^2), a_3 = 1/(pi h^3).

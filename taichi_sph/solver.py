@@ -1,6 +1,6 @@
 """Weakly-compressible SPH solver: its fields and the step.
 
-Equations (PHYSICS.md), for fluid particle i:
+Equations (docs/method.md), for fluid particle i:
     drho_i/dt = rho_i sum_j V_j v_ij . grad_i W_ij + D_i                 (D_i: density diffusion, diffusion/)
     dv_i/dt   = -sum_j m_j P_ij grad_i W_ij + a_visc_i + g + f(x_i, t)   (the force-pass terms, forces/)
 Integrator: kick-drift-kick leapfrog with the density advanced by the midpoint rule, second order in dt and

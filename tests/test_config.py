@@ -77,14 +77,16 @@ def test_set_needs_key_value():
         config.apply_override({}, "time.end")
 
 
-def test_readme_key_reference_is_generated_from_the_config_types():
+def test_the_docs_tables_are_generated_from_the_config_types_and_registries():
     import sys
     sys.path.insert(0, str(CASES.parent / "tools"))
-    from config_reference import readme_with_table
-    readme = (CASES.parent / "README.md").read_text()
-    assert readme == readme_with_table(readme), "run: python tools/config_reference.py --write"
+    from config_reference import TABLES, with_tables
+    for path in {where for where, _ in TABLES.values()}:
+        text = (CASES.parent / path).read_text()
+        assert text == with_tables(path, text), "run: python tools/config_reference.py --write"
+    guide = (CASES.parent / "docs" / "guide.md").read_text()
     for key in ("fluid.c0", "viscosity.bulk.kappa", "viscosity (morris).nu", "output.vtk"):
-        assert f"`{key}`" in readme
+        assert f"`{key}`" in guide
 
 
 def test_extends_merges_over_the_base_case():

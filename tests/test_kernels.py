@@ -1,4 +1,4 @@
-"""Kernel normalisation and the two moment identities of PHYSICS.md, summed on a lattice (2-D and 3-D)."""
+"""Kernel normalisation and the two moment identities of docs/method.md, summed on a lattice (2-D and 3-D)."""
 
 import numpy as np
 import pytest

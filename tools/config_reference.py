@@ -1,9 +1,9 @@
-"""README's generated tables: the case keys (from the config types, taichi_sph/config/schema.py), the viscous terms,
-the pressure-gradient forms and the density-diffusion terms (from their registries, taichi_sph/viscosity/,
-taichi_sph/forces/ and taichi_sph/diffusion/).
+"""The docs' generated tables: the case keys (from the config types, taichi_sph/config/schema.py) in docs/guide.md;
+the viscous terms (taichi_sph/viscosity/) in README.md; the pressure-gradient forms and the density-diffusion terms
+(taichi_sph/forces/, taichi_sph/diffusion/) in docs/method.md: each from its registry.
 
     python tools/config_reference.py           # print the tables
-    python tools/config_reference.py --write   # replace them in README.md
+    python tools/config_reference.py --write   # replace them in the files
 """
 import sys
 from pathlib import Path
@@ -15,16 +15,20 @@ from taichi_sph import diffusion, forces  # noqa: E402
 from taichi_sph.config import reference_markdown  # noqa: E402
 from taichi_sph.viscosity import model_table  # noqa: E402
 
-TABLES = {"case-keys": reference_markdown, "viscous-terms": model_table, "pressure-forms": forces.pressure_table,
-          "diffusion-terms": diffusion.table}
+TABLES = {"case-keys": ("docs/guide.md", reference_markdown), "viscous-terms": ("README.md", model_table),
+          "pressure-forms": ("docs/method.md", forces.pressure_table),
+          "diffusion-terms": ("docs/method.md", diffusion.table)}  # name: (file, table)
 
 
 def markers(name: str):
     return f"<!-- {name}:start (tools/config_reference.py --write) -->", f"<!-- {name}:end -->"
 
 
-def readme_with_table(text: str) -> str:
-    for name, table in TABLES.items():
+def with_tables(path: str, text: str) -> str:
+    """The text of ``path`` with its generated tables replaced by the registries' current ones."""
+    for name, (where, table) in TABLES.items():
+        if where != path:
+            continue
         start, end = markers(name)
         head, rest = text.split(start, 1)
         _, tail = rest.split(end, 1)
@@ -34,9 +38,10 @@ def readme_with_table(text: str) -> str:
 
 if __name__ == "__main__":
     if "--write" in sys.argv:
-        readme = ROOT / "README.md"
-        readme.write_text(readme_with_table(readme.read_text()))
-        print(f"updated {readme}")
+        for path in sorted({where for where, _ in TABLES.values()}):
+            file = ROOT / path
+            file.write_text(with_tables(path, file.read_text()))
+            print(f"updated {file}")
     else:
-        for table in TABLES.values():
+        for _, table in TABLES.values():
             print(table(), end="\n\n")

@@ -1,4 +1,4 @@
-"""Monaghan artificial viscosity (Monaghan 1992; form of Colagrossi et al. 2017, PHYSICS.md item 3).
+"""Monaghan artificial viscosity (Monaghan 1992; form of Colagrossi et al. 2017, docs/method.md item 3).
 
     a_a = alpha h c0 sum_b (m_b / rho_ab) (v_ab . r_ab) / (r_ab^2 + xi^2) grad_a W_ab,
     rho_ab = (rho_a + rho_b) / 2,  xi^2 = 0.01 h^2.
