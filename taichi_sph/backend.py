@@ -2,6 +2,7 @@
 or one named GPU backend. 64-bit floats only where Taichi's backend has them (its ``data64`` extension: CPU and
 CUDA); elsewhere the solver's running sums are compensated f32 sums and ``precision: f64`` is refused.
 """
+
 import gc
 import math
 from dataclasses import dataclass
@@ -32,18 +33,23 @@ def init(arch: str, precision: str) -> None:
     for _ in range(2):
         # fast_math off without f64: the compensated sums must not be reassociated
         exact = wanted != ti.gpu and not _has_f64(wanted)
-        ti.init(arch=wanted, default_fp=ti.f64 if precision == "f64" else ti.f32, offline_cache=True,
-                log_level=ti.ERROR, fast_math=not exact)
+        ti.init(
+            arch=wanted,
+            default_fp=ti.f64 if precision == "f64" else ti.f32,
+            offline_cache=True,
+            log_level=ti.ERROR,
+            fast_math=not exact,
+        )
         got = impl.current_cfg().arch
         if wanted != ti.gpu or _has_f64(got):
             break
         wanted = got  # gpu found a backend without f64: again, with fast_math off
     if arch != "cpu" and got == ti.cpu:
-        raise BackendError(f"arch {arch}: no such backend on this machine (Taichi fell back to the CPU); "
-                           f"use arch: cpu")
+        raise BackendError(f"arch {arch}: no such backend on this machine (Taichi fell back to the CPU); use arch: cpu")
     if precision == "f64" and not has_f64():
-        raise BackendError(f"precision f64: the {got.name} backend has no 64-bit floats; use precision: f32 "
-                           f"(or arch: cpu)")
+        raise BackendError(
+            f"precision f64: the {got.name} backend has no 64-bit floats; use precision: f32 (or arch: cpu)"
+        )
 
 
 def on_cpu() -> bool:
@@ -64,6 +70,7 @@ class LoopPolicy:
     - ``branchless``: a scan calls a body marked ``everywhere`` for every candidate, with no branch on the
       distance; False: for the neighbours only, as any other body (the reference the marks are tested against).
     """
+
     serial_below: int = 30000
     buffer_max: int = 256
     branchless: bool = True

@@ -1,6 +1,7 @@
 """The body force field of ``body_force``, a function of position and time, with the exact flow it drives
 (``references.DeceleratingChannel``): its formulas on the device. The term of the force pass is
 ``forces/body_force.py``."""
+
 import math
 
 import taichi as ti
@@ -11,8 +12,9 @@ from .references import DeceleratingChannel
 def exact_flow(cfg) -> DeceleratingChannel:
     """The flow of a validated case's ``body_force`` (its fluid's c0 and rho0; lambda' = sigma nu)."""
     bf = cfg.body_force
-    return DeceleratingChannel(U0=bf.U0, L=bf.L, x0=bf.x0, nu=bf.nu, lam=bf.sigma * bf.nu, c0=cfg.fluid.c0,
-                               rho0=cfg.fluid.rho0)
+    return DeceleratingChannel(
+        U0=bf.U0, L=bf.L, x0=bf.x0, nu=bf.nu, lam=bf.sigma * bf.nu, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0
+    )
 
 
 @ti.func

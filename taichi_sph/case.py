@@ -1,6 +1,7 @@
 """A case ready to run: the validated config and the preconditions of the physics behind it (what each probe
 needs, the shortest periodic axis the neighbour grid can wrap, the buffer zones' reach), checked when the case is
 loaded, so that ``taichi-sph check`` rejects whatever ``run`` would, with ``FILE:LINE: key.path: what``."""
+
 from . import config
 from .kernels import Q_MAX
 from .neighbors import SKIN, can_wrap, min_periodic_length
@@ -15,7 +16,8 @@ def check_periodic_span(cfg) -> None:
             raise config.ConfigError(
                 f"domain.hi: periodic axis {axis} is {length:g} long; the neighbour grid needs at least "
                 f"{min_periodic_length(support, skin):g} "
-                f"(2.5 kernel supports of {support:g} and a margin): a longer axis or a smaller h")
+                f"(2.5 kernel supports of {support:g} and a margin): a longer axis or a smaller h"
+            )
 
 
 def check_relaxation_span(cfg) -> None:
@@ -27,9 +29,11 @@ def check_relaxation_span(cfg) -> None:
     support, d = Q_MAX[cfg.kernel.type] * cfg.h, cfg.domain
     gap = min(lo - d.lo[0], d.hi[0] - hi)
     if gap < support - 1e-9 * support:
-        raise config.ConfigError(f"relaxation.interior: the buffers between it and the seam are {gap:g} wide; "
-                                 f"expected at least one kernel support, {support:g}, or the interior sees "
-                                 f"across the seam")
+        raise config.ConfigError(
+            f"relaxation.interior: the buffers between it and the seam are {gap:g} wide; "
+            f"expected at least one kernel support, {support:g}, or the interior sees "
+            f"across the seam"
+        )
 
 
 CHECKS = (check_periodic_span, check_relaxation_span, check_probes)

@@ -1,4 +1,5 @@
 """Command line: ``taichi-sph run | check | list``."""
+
 import argparse
 import sys
 from pathlib import Path
@@ -14,8 +15,14 @@ from .visuals import COLOR_FIELDS
 
 def _case_args(p, optional: bool = False):
     p.add_argument("case", nargs="?" if optional else None, help="case file (YAML)")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a case key, e.g. --set viscosity.alpha=0.01 (repeatable)")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a case key, e.g. --set viscosity.alpha=0.01 (repeatable)",
+    )
     p.add_argument("--arch", choices=list(ARCHS), help="override the case's arch")
 
 
@@ -42,12 +49,16 @@ def parser() -> argparse.ArgumentParser:
     ver = sub.add_parser("verify", help="apply each viscous term to an analytic field: error table with orders")
     ver.add_argument("--dim", type=int, nargs="+", default=[2], choices=[2, 3])
     ver.add_argument("--models", nargs="+", help=f"default: all ({', '.join(samples())})")
-    ver.add_argument("--resolutions", type=int, nargs="+",
-                     help="nx per side (default 32 64 128 in 2-D, 16 24 32 in 3-D)")
+    ver.add_argument(
+        "--resolutions", type=int, nargs="+", help="nx per side (default 32 64 128 in 2-D, 16 24 32 in 3-D)"
+    )
     ver.add_argument("--h-over-dx", type=float, help="default 4 in 2-D, 2 in 3-D")
     ver.add_argument("--perturb", type=float, default=0.0, help="random lattice displacement, in dx")
-    ver.add_argument("--density-wave", type=float, help="amplitude A of rho = rho0 (1 + A sin(2 pi x)) "
-                     "(default: 0.1 for the kinematic forms, 0 else)")
+    ver.add_argument(
+        "--density-wave",
+        type=float,
+        help="amplitude A of rho = rho0 (1 + A sin(2 pi x)) (default: 0.1 for the kinematic forms, 0 else)",
+    )
     return ap
 
 
@@ -65,10 +76,12 @@ def main(argv=None) -> int:
             return _verify(args)
         if args.command == "view":
             from .viewer import Viewer
+
             Viewer(_load(args), Path(args.shots), echo=lambda text: print(text, flush=True)).run()
             return 0
         if args.command == "frames":
             from .visuals import rerender
+
             rerender(Path(args.run_dir), args.color_by, args.range, args.mp4)
             return 0
         if args.command == "run":
@@ -85,6 +98,7 @@ def main(argv=None) -> int:
 
 def _run(args) -> int:
     from .runner import SimulationError, resume, run
+
     if (args.case is None) == (args.resume is None):
         raise config.ConfigError("run: give a case file, or --resume RUN_DIR")
     try:
@@ -103,6 +117,7 @@ def _run(args) -> int:
 def _check(cfg) -> int:
     from .runner import describe, make_solver
     from .scene import check_memory
+
     check_memory(cfg)
     print(config.dump(cfg), end="")
     print("---")
@@ -114,6 +129,7 @@ def _check(cfg) -> int:
 
 def _verify(args) -> int:
     from .verify import convergence, format_table
+
     models = samples()
     rows = []
     for dim in args.dim:
@@ -125,10 +141,13 @@ def _verify(args) -> int:
             try:
                 rows += convergence(name, dim, resolutions, h_over_dx, args.perturb, args.density_wave)
             except config.ConfigError as err:
-                raise config.ConfigError(f"--resolutions {' '.join(map(str, resolutions))} with --h-over-dx "
-                                         f"{h_over_dx:g}: {err}") from None
-    print("relative rms error of a_visc against (mu lap(v) + (mu + lambda) grad(div v)) / rho (kinematic form: "
-          "nu lap(v) + ...), periodic unit box")
+                raise config.ConfigError(
+                    f"--resolutions {' '.join(map(str, resolutions))} with --h-over-dx {h_over_dx:g}: {err}"
+                ) from None
+    print(
+        "relative rms error of a_visc against (mu lap(v) + (mu + lambda) grad(div v)) / rho (kinematic form: "
+        "nu lap(v) + ...), periodic unit box"
+    )
     print(format_table(rows))
     return 0
 
@@ -141,7 +160,7 @@ def _list(folder: Path) -> int:
     for f in files:
         try:
             cfg = case.load(f)
-            summary = (cfg.description.strip().split(". ")[0] if cfg.description else "")
+            summary = cfg.description.strip().split(". ")[0] if cfg.description else ""
             print(f"{f.stem:24s} {cfg.dim}-D  viscosity {cfg.viscosity.model:12s} {summary}")
         except config.ConfigError as err:
             print(f"{f.stem:24s} INVALID: {err}")

@@ -5,6 +5,7 @@
 (or time.dt where a case fixes it), cut so that t lands on t_stop and never passes it. The margin rule: no
 particle moves farther than the cells' margin m in half a step, dt/2 (|v|max + dt/2 |a|max) <= m.
 """
+
 from dataclasses import dataclass
 
 import taichi as ti

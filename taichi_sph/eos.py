@@ -1,5 +1,6 @@
 """Seed state equation ``p = c0^2 (rho - rho0) + p_b`` and its internal energy: the one place it is written; its
 pressure and density work in Taichi kernels and on numpy arrays alike (``ti.pyfunc``)."""
+
 import taichi as ti
 
 

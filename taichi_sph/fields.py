@@ -1,5 +1,6 @@
 """The Taichi fields an object holds: its attributes, the tuples among them and, recursively, the taichi_sph
 objects it holds (each field once). For memory accounting (tools/bench.py) and layout checks (tests)."""
+
 import taichi as ti
 
 

@@ -10,6 +10,7 @@ water: its pressure is NaN. The free surface above a vertical line is the line's
 the fluid, the Shepard sum averages more fluid particles, and the pressure it reads differs from the wall's by
 rho |g| d at most (d its distance from the wall).
 """
+
 import math
 
 import numpy as np

@@ -1,6 +1,7 @@
 """Health checks of the state: a non-finite quantity, a fluid particle inside wall material, a particle out of the
 domain, a neighbourhood larger than the force pass's buffer; flagged on the device with the diagnostics sums,
 read back with them, and told as one message naming the first bad particle."""
+
 import numpy as np
 import taichi as ti
 
@@ -82,13 +83,17 @@ class Health:
             k = int(np.argmax(out))
             return f"particle {k} left the domain [{lo}, {hi}] at position {pos[k]} (t = {t:.6g})"
         if flags["crowded"] > 0:
-            return (f"a particle had {flags['crowded']} neighbours within the kernel support, more than the "
-                    f"force pass's buffer holds ({self.grid.capacity}: twice a lattice's, and 16): the fluid is "
-                    f"compressed twice over (t = {t:.6g})")
+            return (
+                f"a particle had {flags['crowded']} neighbours within the kernel support, more than the "
+                f"force pass's buffer holds ({self.grid.capacity}: twice a lattice's, and 16): the fluid is "
+                f"compressed twice over (t = {t:.6g})"
+            )
         return None
 
     def _crossed(self, t: float) -> str:
         k, deepest = self.crossing.crossed()
         where = f"particle {k} is inside at {self.p.pos.to_numpy()[k]}" if k >= 0 else "it has left the wall again"
-        return (f"a fluid particle crossed a wall: it went {deepest / self.dx:.3g} dx into wall material "
-                f"(stop_if.wall_penetration = {self.crossing.tolerance / self.dx:g} dx); {where} (t = {t:.6g})")
+        return (
+            f"a fluid particle crossed a wall: it went {deepest / self.dx:.3g} dx into wall material "
+            f"(stop_if.wall_penetration = {self.crossing.tolerance / self.dx:g} dx); {where} (t = {t:.6g})"
+        )

@@ -7,6 +7,7 @@
 - Quintic spline (Morris et al. 1997), q_max = 3: ``W = a_n [(3-q)^5 - 6(2-q)^5 + 15(1-q)^5]`` (terms where positive),
   a_2 = 7/(478 pi h^2), a_3 = 1/(120 pi h^3) (the 3/(359 pi) often quoted fails the normalisation test by 3e-3).
 """
+
 import math
 
 import taichi as ti
@@ -60,8 +61,9 @@ class SmoothingKernel:
             elif q < 2.0:
                 f = 0.75 * (2.0 - q) ** 2 / q
         else:
-            f = (5.0 * ti.max(3.0 - q, 0.0) ** 4 - 30.0 * ti.max(2.0 - q, 0.0) ** 4
-                 + 75.0 * ti.max(1.0 - q, 0.0) ** 4) / ti.max(q, 1e-12)
+            f = (
+                5.0 * ti.max(3.0 - q, 0.0) ** 4 - 30.0 * ti.max(2.0 - q, 0.0) ** 4 + 75.0 * ti.max(1.0 - q, 0.0) ** 4
+            ) / ti.max(q, 1e-12)
         return self.norm * f / self.h**2
 
     @ti.func

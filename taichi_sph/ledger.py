@@ -7,6 +7,7 @@ and the health flags, reduced on the device in one kernel and read back by name.
 constant for the semi-discrete equations (``dissipated`` is the time integral of the viscous power, <= 0; the
 row reports minus it).
 """
+
 import math
 
 import numpy as np
@@ -18,8 +19,9 @@ from .particles import FLUID
 SUMS = ("kinetic", "potential", "internal", "max_speed", "max_density_deviation")  # reductions over fluid
 READOUTS = ("dissipation_power", "wall_energy")  # read from the terms' fields (forces/base.py), else 0
 RUNNING = ("t", "dissipated", "diffused", "wall_work", "body_work", "relaxed")  # sums over the whole run (Running)
-ROW = SUMS + READOUTS + ("deepest", "dt", "dt0") + RUNNING + \
-    tuple(f"{name}_comp" for name in RUNNING)  # *_comp: the compensations of f32 running sums (else 0)
+ROW = (
+    SUMS + READOUTS + ("deepest", "dt", "dt0") + RUNNING + tuple(f"{name}_comp" for name in RUNNING)
+)  # *_comp: the compensations of f32 running sums (else 0)
 COUNTS = ("step", "limit", "reached", "bad", "escaped", "crowded")  # bad: 4 k + quantity of the first non-finite k,
 # else 4 n; crowded: the most neighbours of a particle beyond the force pass's buffer, else 0
 
@@ -105,26 +107,50 @@ class Ledger:
         values, counts = self._outputs()
         self._reduce(values, counts)
         got = {name: float(values[k]) for k, name in enumerate(ROW)}
-        flags = {"bad": int(counts[COUNTS.index("bad")]), "escaped": int(counts[COUNTS.index("escaped")]),
-                 "crowded": int(counts[COUNTS.index("crowded")]), "deepest": got["deepest"]}
+        flags = {
+            "bad": int(counts[COUNTS.index("bad")]),
+            "escaped": int(counts[COUNTS.index("escaped")]),
+            "crowded": int(counts[COUNTS.index("crowded")]),
+            "deepest": got["deepest"],
+        }
         clock = _clock_from(values, counts)
         return self._row(got, clock), flags, clock, self._state_from(values, counts)
 
     def _row(self, got: dict, clock: Clock) -> dict:
         dissipated = 0.0 - got["dissipated"]  # the energy dissipated (>= 0): the running sum integrates the power
-        budget = got["kinetic"] + got["potential"] + got["internal"] + got["wall_energy"] + dissipated - \
-            got["diffused"] - got["wall_work"] - got["body_work"] - got["relaxed"]
-        return {"t": clock.t, "step": clock.steps, "dt": clock.dt, "dt_limit": clock.dt_limit,
-                **{k: got[k] for k in ("kinetic", "potential", "internal", "wall_energy", "dissipation_power")},
-                "dissipated": dissipated, "diffused": got["diffused"],
-                **{name: got[name] for name in ("wall_work", "body_work", "relaxed") if name in self.running},
-                "budget": budget, "max_speed": got["max_speed"], "max_density_deviation": got["max_density_deviation"]}
+        budget = (
+            got["kinetic"]
+            + got["potential"]
+            + got["internal"]
+            + got["wall_energy"]
+            + dissipated
+            - got["diffused"]
+            - got["wall_work"]
+            - got["body_work"]
+            - got["relaxed"]
+        )
+        return {
+            "t": clock.t,
+            "step": clock.steps,
+            "dt": clock.dt,
+            "dt_limit": clock.dt_limit,
+            **{k: got[k] for k in ("kinetic", "potential", "internal", "wall_energy", "dissipation_power")},
+            "dissipated": dissipated,
+            "diffused": got["diffused"],
+            **{name: got[name] for name in ("wall_work", "body_work", "relaxed") if name in self.running},
+            "budget": budget,
+            "max_speed": got["max_speed"],
+            "max_density_deviation": got["max_density_deviation"],
+        }
 
     def _state_from(self, row, counts) -> dict:
         """The clocks and running sums a checkpoint holds, from read-back arrays."""
         clock = _clock_from(row, counts)
-        data = {"t": float(row[ROW.index("t")]), "steps": clock.steps,
-                "dt0": math.nan if clock.dt0 is None else clock.dt0}
+        data = {
+            "t": float(row[ROW.index("t")]),
+            "steps": clock.steps,
+            "dt0": math.nan if clock.dt0 is None else clock.dt0,
+        }
         for name in self.running:
             if name != "t":
                 data[name] = float(row[ROW.index(name)])
@@ -142,7 +168,11 @@ class Ledger:
 
 
 def _clock_from(row, counts) -> Clock:
-    return Clock(t=float(row[ROW.index("t")]), reached=bool(counts[COUNTS.index("reached")]),
-                 steps=int(counts[COUNTS.index("step")]),
-                 dt=float(row[ROW.index("dt")]), dt_limit=LIMITS[int(counts[COUNTS.index("limit")])],
-                 dt0=float(row[ROW.index("dt0")]) or None)
+    return Clock(
+        t=float(row[ROW.index("t")]),
+        reached=bool(counts[COUNTS.index("reached")]),
+        steps=int(counts[COUNTS.index("step")]),
+        dt=float(row[ROW.index("dt")]),
+        dt_limit=LIMITS[int(counts[COUNTS.index("limit")])],
+        dt0=float(row[ROW.index("dt0")]) or None,
+    )

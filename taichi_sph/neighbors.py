@@ -13,6 +13,7 @@ indices and squared distances of the neighbours, in a buffer on the stack (fluid
 its back; each candidate is written to the next slot, which only a neighbour takes, so the scan has no branch on the
 distance: a branch that a splashing fluid makes unpredictable), and the bodies then run over them in the same order.
 """
+
 import math
 
 import numpy as np
@@ -47,9 +48,11 @@ def everywhere(body):
 
 def _keeps(kind: str):
     """Mark a buffer's keep body: the scan keeps a contiguous range of ``kind`` neighbours without a branch."""
+
     def mark(body):
         body.keeps = kind
         return body
+
     return mark
 
 
@@ -60,8 +63,19 @@ def _given(bodies) -> list:
 
 @ti.data_oriented
 class CellGrid:
-    def __init__(self, n_particles: int, dim: int, lo, hi, periodic, support: float, skin: float = 0.0,
-                 buffer_spacing: float = 0.0, real=ti.f32, kind=None):
+    def __init__(
+        self,
+        n_particles: int,
+        dim: int,
+        lo,
+        hi,
+        periodic,
+        support: float,
+        skin: float = 0.0,
+        buffer_spacing: float = 0.0,
+        real=ti.f32,
+        kind=None,
+    ):
         """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
         sort is still found by every neighbour within the support. ``buffer_spacing``: the lattice's dx, which
         sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none;
@@ -77,8 +91,10 @@ class CellGrid:
         self.periodic = tuple(bool(p) for p in periodic)
         for d in range(dim):
             if self.periodic[d] and not can_wrap(length[d], support, skin):
-                raise ValueError(f"periodic axis {d}: the domain ({length[d]:g}) must span at least "
-                                 f"{min_periodic_length(support, skin):g}")
+                raise ValueError(
+                    f"periodic axis {d}: the domain ({length[d]:g}) must span at least "
+                    f"{min_periodic_length(support, skin):g}"
+                )
         self.ncell = tuple(ncell)
         self.num_cells = int(np.prod(ncell))
         self.num_lists = self.num_cells * (2 if self.split else 1)  # fluid lists, then wall lists
@@ -97,13 +113,17 @@ class CellGrid:
         self.order = ti.field(ti.i32, n_particles)  # order[new index] = old index
         self.escaped = ti.field(ti.i32, ())  # first particle found outside a non-periodic side, or -1
         ball = math.pi if dim == 2 else 4.0 * math.pi / 3.0
-        lattice = ball * (support / buffer_spacing)**dim if buffer_spacing else 0.0  # neighbours on a lattice
+        lattice = ball * (support / buffer_spacing) ** dim if buffer_spacing else 0.0  # neighbours on a lattice
         self.capacity = int(2.0 * lattice) + 16
         self.buffered = self.split and bool(buffer_spacing) and backend.POLICY.buffered(self.capacity)
         if self.buffered:
-            self.Buffer = ti.types.struct(j=ti.types.vector(self.capacity, ti.i32),
-                                          r2=ti.types.vector(self.capacity, real), fluid=ti.i32, walls=ti.i32,
-                                          beyond=ti.i32)
+            self.Buffer = ti.types.struct(
+                j=ti.types.vector(self.capacity, ti.i32),
+                r2=ti.types.vector(self.capacity, real),
+                fluid=ti.i32,
+                walls=ti.i32,
+                beyond=ti.i32,
+            )
             self.crowded = ti.field(ti.i32, ())  # the most neighbours a particle had beyond the buffer, else 0
 
     # ------------------------------------------------------------ cells

@@ -5,6 +5,7 @@ unless ``overwrite`` is asked for. Files that a later step reads (snapshots, .vt
 written under a temporary name and renamed into place, so a crash mid-write leaves the old file or none, never a
 truncated one.
 """
+
 import csv
 import json
 import os

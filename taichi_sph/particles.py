@@ -1,4 +1,5 @@
 """Particle state in Taichi fields (struct of arrays), sized once per run."""
+
 import numpy as np
 import taichi as ti
 

@@ -7,6 +7,7 @@ Each pass scans the neighbours once, with the pair bodies of every term fused in
 neighbours run through their own bodies where the scene has walls (the grid lists them apart). The wall particles'
 pressure and dummy velocities are extrapolated first (walls.py).
 """
+
 import taichi as ti
 
 from .neighbors import everywhere
@@ -127,8 +128,9 @@ class Passes:
         acc = self.Force(a=self.p.pos[i] * 0.0, inv_rho_i=self.p.inv_rho[i], rho_i=self.p.rho[i], v_i=self.p.vel[i])
         for k in ti.static(range(len(self.forces))):
             self.forces[k].start(i, acc)
-        self.grid.for_each_neighbor_buffered(i, self.p.pos, ti.static(self._by_kind(self._momentum,
-                                                                                    self._momentum_wall)), acc)
+        self.grid.for_each_neighbor_buffered(
+            i, self.p.pos, ti.static(self._by_kind(self._momentum, self._momentum_wall)), acc
+        )
         for k in ti.static(range(len(self.density_terms))):
             self.density_terms[k].force_store(i, acc)
         t = self.timeline.time.get() + self.timeline.dt_step[None]
@@ -139,4 +141,3 @@ class Passes:
         self.p.acc[i] = a
         for k in ti.static(range(len(self.forces))):
             self.forces[k].gather(i, acc)
-

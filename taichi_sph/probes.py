@@ -3,6 +3,7 @@
 when the case is loaded, see ``check``), is made with ``(cfg, solver, folder, resume)`` (on resume it reads back
 what the run wrote so far), has ``record(t, row, state)`` (called at every diagnostics row, first at t = 0) and
 ``finish() -> dict`` (its metrics)."""
+
 import json
 import math
 
@@ -63,12 +64,21 @@ class FrontProbe:
         self.log.close()
         T, Z = np.array(self.T), np.array(self.Z)
         if abs(self.n2 - references.FRONT_N2) > 1e-6:  # no experiment for this column
-            return {"front_error_mean": None, "front_error_max": None, "front_points_compared": 0,
-                    "front_error_mean_koshizuka_oka": None, "front_error_max_koshizuka_oka": None,
-                    "front_n2": self.n2}
+            return {
+                "front_error_mean": None,
+                "front_error_max": None,
+                "front_points_compared": 0,
+                "front_error_mean_koshizuka_oka": None,
+                "front_error_max_koshizuka_oka": None,
+                "front_n2": self.n2,
+            }
         ko = references.front_errors(T, Z, path=references.KOSHIZUKA_OKA_FRONT)
-        return {**references.front_errors(T, Z), "front_error_mean_koshizuka_oka": ko["front_error_mean"],
-                "front_error_max_koshizuka_oka": ko["front_error_max"], "front_n2": self.n2}
+        return {
+            **references.front_errors(T, Z),
+            "front_error_mean_koshizuka_oka": ko["front_error_mean"],
+            "front_error_max_koshizuka_oka": ko["front_error_max"],
+            "front_n2": self.n2,
+        }
 
 
 class ExtensionalProbe:
@@ -95,7 +105,8 @@ class ExtensionalProbe:
         exact = -4.0 * self.eff.mu * self.A0**2 * self.area
         acc = np.linalg.norm(state["acc"][state["kind"] == FLUID], axis=1)
         self.metrics = {
-            "dissipation_sph": row["dissipation_power"], "dissipation_exact": exact,
+            "dissipation_sph": row["dissipation_power"],
+            "dissipation_exact": exact,
             "dissipation_ratio": row["dissipation_power"] / exact,
             "max_viscous_acceleration": float(acc.max()),
             "max_viscous_acceleration_times_h": float(acc.max()) * self.h / (self.eff.nu * self.A0),
@@ -133,8 +144,11 @@ class AcousticDecayProbe:
     def finish(self):
         t, E = np.array(self.t), np.array(self.E)
         rate = -0.5 * growth_rate(t, E)
-        return {"gamma_measured": float(rate), "gamma_expected": float(self.expected),
-                "gamma_relative_error": float(abs(rate - self.expected) / self.expected)}
+        return {
+            "gamma_measured": float(rate),
+            "gamma_expected": float(self.expected),
+            "gamma_relative_error": float(abs(rate - self.expected) / self.expected),
+        }
 
 
 class ChannelProbe:
@@ -183,8 +197,14 @@ class ChannelProbe:
         u_exact = self.exact(y_mean, t)
         error = float(np.max(np.abs(u_mean - u_exact)) / self.u_max)
         self.errors.append(error)
-        self.log.write({"t": t, "error": error, "u_center": float(np.interp(0.5 * self.L, y_mean, u_mean)),
-                        "u_center_exact": float(self.exact(0.5 * self.L, t))})
+        self.log.write(
+            {
+                "t": t,
+                "error": error,
+                "u_center": float(np.interp(0.5 * self.L, y_mean, u_mean)),
+                "u_center_exact": float(self.exact(0.5 * self.L, t)),
+            }
+        )
         self.profile = (y_mean, u_mean, u_exact)
 
     def finish(self):
@@ -192,9 +212,11 @@ class ChannelProbe:
         y, u, exact = self.profile
         with open(self.folder / "profile.csv", "w") as f:
             f.write("y,u,u_exact\n" + "".join(f"{a:.8g},{b:.8g},{c:.8g}\n" for a, b, c in zip(y, u, exact)))
-        return {"profile_error_final": self.errors[-1],
-                "profile_error_max": float(np.max(self.errors[1:] or self.errors)),
-                "u_max_exact": self.u_max}
+        return {
+            "profile_error_final": self.errors[-1],
+            "profile_error_max": float(np.max(self.errors[1:] or self.errors)),
+            "u_max_exact": self.u_max,
+        }
 
 
 class TaylorGreenProbe:
@@ -230,9 +252,13 @@ class TaylorGreenProbe:
         t = np.array([r["t"] for r in self.rows])
         e = np.array([r["kinetic"] for r in self.rows])
         fitted = -0.5 * growth_rate(t, e)
-        return {"l1_velocity_error": self.rows[-1]["l1"], "linf_velocity_error": self.rows[-1]["linf"],
-                "decay_rate_fitted": float(fitted), "decay_rate_exact": self.rate,
-                "decay_rate_relative_error": float(abs(fitted - self.rate) / self.rate)}
+        return {
+            "l1_velocity_error": self.rows[-1]["l1"],
+            "linf_velocity_error": self.rows[-1]["linf"],
+            "decay_rate_fitted": float(fitted),
+            "decay_rate_exact": self.rate,
+            "decay_rate_relative_error": float(abs(fitted - self.rate) / self.rate),
+        }
 
 
 class ChannelDecayProbe:
@@ -271,12 +297,16 @@ class ChannelDecayProbe:
         bulk = rho_exact * flow.b * np.tanh(flow.b * x[:, 0]) * u  # rho div v = rho du/dx
         err = v.copy()
         err[:, 0] -= u
-        entry = {"t": t, "kinetic": float(0.5 * np.sum(m * np.sum(v**2, axis=1))),
-                 "kinetic_exact": float(0.5 * np.sum(m * u**2)),
-                 "l2_velocity_error": float(np.sqrt(np.sum(err**2) / np.sum(u**2))),
-                 "pressure_error_rms": float(np.sqrt(np.mean(dp**2))),
-                 "dp_dot_bulk": float(np.sum(dp * bulk)), "bulk_sq": float(np.sum(bulk**2)),
-                 "particles": int(inside.sum())}
+        entry = {
+            "t": t,
+            "kinetic": float(0.5 * np.sum(m * np.sum(v**2, axis=1))),
+            "kinetic_exact": float(0.5 * np.sum(m * u**2)),
+            "l2_velocity_error": float(np.sqrt(np.sum(err**2) / np.sum(u**2))),
+            "pressure_error_rms": float(np.sqrt(np.mean(dp**2))),
+            "dp_dot_bulk": float(np.sum(dp * bulk)),
+            "bulk_sq": float(np.sum(bulk**2)),
+            "particles": int(inside.sum()),
+        }
         self.rows.append(entry)
         self.log.write(entry)
 
@@ -287,14 +317,17 @@ class ChannelDecayProbe:
         rate = exact - growth_rate(t, col["kinetic"] / col["kinetic_exact"])
         late = t >= 0.5 * t[-1]
         slope = col["dp_dot_bulk"][late].sum() / col["bulk_sq"][late].sum()
-        return {"decay_rate": float(rate), "decay_rate_exact": float(exact),
-                "decay_rate_relative_error": float(abs(rate - exact) / exact),
-                "decay_rate_direct": float(-growth_rate(t, col["kinetic"])),
-                "l2_velocity_error": float(col["l2_velocity_error"][-1]),
-                "l2_velocity_error_max": float(col["l2_velocity_error"].max()),
-                "second_viscosity_ratio": float((self.flow.lam + slope) / self.flow.nu),
-                "second_viscosity_ratio_model": self.model_ratio,
-                "second_viscosity_ratio_flow": float(self.flow.lam / self.flow.nu)}
+        return {
+            "decay_rate": float(rate),
+            "decay_rate_exact": float(exact),
+            "decay_rate_relative_error": float(abs(rate - exact) / exact),
+            "decay_rate_direct": float(-growth_rate(t, col["kinetic"])),
+            "l2_velocity_error": float(col["l2_velocity_error"][-1]),
+            "l2_velocity_error_max": float(col["l2_velocity_error"].max()),
+            "second_viscosity_ratio": float((self.flow.lam + slope) / self.flow.nu),
+            "second_viscosity_ratio_model": self.model_ratio,
+            "second_viscosity_ratio_flow": float(self.flow.lam / self.flow.nu),
+        }
 
 
 class EllipticalDropProbe:
@@ -324,10 +357,13 @@ class EllipticalDropProbe:
     def finish(self):
         self.log.close()
         m = self.last
-        return {"semi_axis_a_error": abs(m["a"] - m["a_exact"]) / m["a_exact"],
-                "semi_axis_b_error": abs(m["b"] - m["b_exact"]) / m["b_exact"],
-                "semi_axis_error": max(abs(m["a"] - m["a_exact"]) / m["a_exact"],
-                                       abs(m["b"] - m["b_exact"]) / m["b_exact"])}
+        return {
+            "semi_axis_a_error": abs(m["a"] - m["a_exact"]) / m["a_exact"],
+            "semi_axis_b_error": abs(m["b"] - m["b_exact"]) / m["b_exact"],
+            "semi_axis_error": max(
+                abs(m["a"] - m["a_exact"]) / m["a_exact"], abs(m["b"] - m["b_exact"]) / m["b_exact"]
+            ),
+        }
 
 
 class StandingWaveProbe:
@@ -364,8 +400,10 @@ class StandingWaveProbe:
         out = {"energy_decay_expected": self.expected, "wave_period": self.period, "kinetic_peaks": len(peaks)}
         if len(peaks) >= 3:
             rate = -growth_rate(t[peaks], E[peaks])
-            out.update(energy_decay_measured=float(rate),
-                       energy_decay_relative_error=float(abs(rate - self.expected) / self.expected))
+            out.update(
+                energy_decay_measured=float(rate),
+                energy_decay_relative_error=float(abs(rate - self.expected) / self.expected),
+            )
         return out
 
 
@@ -433,9 +471,14 @@ class PressureProbe(_GaugeProbe):
         out = {}
         for gauge in self.spec:
             if gauge.reference is not None:
-                out.update(references.wall_pressure(np.asarray(self.times) * self.t_scale,
-                                                    np.asarray(self.history[gauge.name]) / self.p_scale,
-                                                    gauge.reference, gauge.name))
+                out.update(
+                    references.wall_pressure(
+                        np.asarray(self.times) * self.t_scale,
+                        np.asarray(self.history[gauge.name]) / self.p_scale,
+                        gauge.reference,
+                        gauge.name,
+                    )
+                )
         return out
 
 
@@ -478,10 +521,18 @@ class HeightProbe(_GaugeProbe):
         return out
 
 
-PROBES = {"front": FrontProbe, "extensional": ExtensionalProbe, "acoustic_decay": AcousticDecayProbe,
-          "channel": ChannelProbe, "taylor_green": TaylorGreenProbe, "elliptical_drop": EllipticalDropProbe,
-          "channel_decay": ChannelDecayProbe, "standing_wave": StandingWaveProbe, "pressure": PressureProbe,
-          "height": HeightProbe}
+PROBES = {
+    "front": FrontProbe,
+    "extensional": ExtensionalProbe,
+    "acoustic_decay": AcousticDecayProbe,
+    "channel": ChannelProbe,
+    "taylor_green": TaylorGreenProbe,
+    "elliptical_drop": EllipticalDropProbe,
+    "channel_decay": ChannelDecayProbe,
+    "standing_wave": StandingWaveProbe,
+    "pressure": PressureProbe,
+    "height": HeightProbe,
+}
 
 
 def growth_rate(t, y) -> float:

@@ -1,4 +1,5 @@
 """Shipped reference data (taichi_sph/data, sources in each file's first line) and comparisons against it."""
+
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -11,8 +12,9 @@ MARTIN_MOYCE_FRONT = DATA / "martin_moyce_1952_n2eq2_a2.25in_front_table2.csv"
 KOSHIZUKA_OKA_FRONT = DATA / "koshizuka_oka_1996_front_experiment.csv"
 MARTIN_MOYCE_HEIGHT = DATA / "martin_moyce_1952_n2eq2_a2.25in_height_table6.csv"
 BUCHNER = {  # sensor -> digitization -> file (three independent digitizations of P1, one of P2)
-    "buchner_2002_P1": {source: DATA / f"buchner_2002_P1_{source}_digitized.csv" for source in ("pysph", "trixi",
-                                                                                               "jaxsph")},
+    "buchner_2002_P1": {
+        source: DATA / f"buchner_2002_P1_{source}_digitized.csv" for source in ("pysph", "trixi", "jaxsph")
+    },
     "buchner_2002_P2": {"trixi": DATA / "buchner_2002_P2_trixi_digitized.csv"},
 }
 IMPACT_RISE = 0.1  # p / (rho g H) that counts as the first rise
@@ -30,9 +32,11 @@ def front_errors(T_sim, Z_sim, T_max: float = 2.5, path: Path = MARTIN_MOYCE_FRO
     T_ref, Z_ref = front_reference(path)
     keep = (T_ref > 0) & (T_ref <= T_max) & (T_ref <= np.max(T_sim))
     err = np.abs(np.interp(T_ref[keep], T_sim, Z_sim) - Z_ref[keep]) / Z_ref[keep]
-    return {"front_error_mean": float(err.mean()) if err.size else None,
-            "front_error_max": float(err.max()) if err.size else None,
-            "front_points_compared": int(err.size)}
+    return {
+        "front_error_mean": float(err.mean()) if err.size else None,
+        "front_error_max": float(err.max()) if err.size else None,
+        "front_points_compared": int(err.size),
+    }
 
 
 def height_error(tau_sim, H_sim, path: Path = MARTIN_MOYCE_HEIGHT):
@@ -72,8 +76,9 @@ def wall_pressure(tau, p, sensor: str, name: str) -> dict:
         t_exp, p_exp = buchner(sensor, source)
         rises.append(rise_time(t_exp, p_exp, after=2.0))
         keep = (t_exp >= IMPACT_WINDOW[0]) & (t_exp <= min(IMPACT_WINDOW[1], tau.max() if tau.size else 0.0))
-        out[f"{name}_mean_deviation_{source}"] = \
+        out[f"{name}_mean_deviation_{source}"] = (
             float(np.mean(np.abs(np.interp(t_exp[keep], tau, p) - p_exp[keep]))) if keep.any() else None
+        )
     out[f"{name}_rise_time_experiment"] = float(np.median(rises))
     return out
 
@@ -86,8 +91,14 @@ def poiseuille(y, t: float, F: float, nu: float, L: float, terms: int = 200):
     u = F / (2.0 * nu) * y * (L - y)
     for n in range(terms):
         k = 2 * n + 1
-        u -= 4.0 * F * L**2 / (nu * np.pi**3 * k**3) * np.sin(np.pi * y * k / L) * \
-            np.exp(-(k * np.pi / L) ** 2 * nu * t)
+        u -= (
+            4.0
+            * F
+            * L**2
+            / (nu * np.pi**3 * k**3)
+            * np.sin(np.pi * y * k / L)
+            * np.exp(-((k * np.pi / L) ** 2) * nu * t)
+        )
     return u
 
 
@@ -104,6 +115,7 @@ def couette(y, t: float, U: float, nu: float, L: float, terms: int = 200):
 def elliptical_drop(t: float, A0: float, R: float, steps: int = 2000):
     """Semi-axes (a along x, b along y) of the Monaghan 1994 drop at time t (RK4 on da/dt = -A a,
     dA/dt = A^2 (a^2 - b^2) / (a^2 + b^2), b = R^2 / a)."""
+
     def rate(y):
         a, A = y
         b = R * R / a
@@ -133,6 +145,7 @@ class DeceleratingChannel:
     momentum equation it solves is rho Du/Dt = -grad p + rho [nu lap(v) + (nu + lambda') grad(div v)] + rho f: nu
     applied at each point, not the divergence of a Newtonian stress with mu = rho nu, whose grad mu terms leave a
     0.4-1 % residual (tests/test_references.py)."""
+
     U0: float
     L: float
     x0: float
@@ -165,7 +178,9 @@ class DeceleratingChannel:
     def force(self, x, y, t):
         """(f_x, f_y), per unit mass."""
         b, k, e = self.b, self.k, np.exp(-self.decay * t)
-        fx = b * (0.5 * self.U0**2 * np.sinh(2 * b * x) / np.cosh(b * self.x0) ** 2 * np.sin(k * y) ** 2 * e**2
-                  - self.c0**2 * np.tanh(b * x))
+        fx = b * (
+            0.5 * self.U0**2 * np.sinh(2 * b * x) / np.cosh(b * self.x0) ** 2 * np.sin(k * y) ** 2 * e**2
+            - self.c0**2 * np.tanh(b * x)
+        )
         d2u = self.U0 * b * k * np.sinh(b * x) / np.cosh(b * self.x0) * np.cos(k * y) * e
         return fx, -(self.nu + self.lam) * d2u

@@ -2,6 +2,7 @@
 velocity and density of the case's body force (``body_force.ChannelForce``), so that the seam of a periodic x axis,
 where the exact fields meet with opposite x-derivatives, never reaches the interior. The particle count stays
 fixed. The energy the resets put in (kinetic, and internal through the state equation) is summed for the budget."""
+
 import taichi as ti
 
 from .particles import FLUID
@@ -43,5 +44,7 @@ class Relaxation:
                 self.p.rho[i] = new
                 if ti.static(stored):
                     m = ti.cast(self.p.mass[i], self.real)
-                    self.energy[None] += m * (self.eos.internal_energy(ti.cast(new, self.real)) -
-                                              self.eos.internal_energy(ti.cast(old, self.real)))
+                    self.energy[None] += m * (
+                        self.eos.internal_energy(ti.cast(new, self.real))
+                        - self.eos.internal_energy(ti.cast(old, self.real))
+                    )

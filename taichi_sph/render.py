@@ -8,6 +8,7 @@ through GGUI's 3-D scene (lit spheres, a camera in front of the box looking at i
 half of the box left out so the fluid shows), or, on ti.GUI, in an oblique projection (x to the right, y up, z
 receding at 30 degrees) with the same walls left out.
 """
+
 import math
 import json
 from concurrent.futures import ThreadPoolExecutor
@@ -20,8 +21,13 @@ from PIL import Image, ImageDraw, ImageFont
 from .particles import WALL
 
 # viridis at 0, 1/4, 1/2, 3/4, 1 (matplotlib's table)
-_VIRIDIS = ((0.267, 0.005, 0.329), (0.230, 0.322, 0.546), (0.128, 0.567, 0.551), (0.369, 0.789, 0.383),
-            (0.993, 0.906, 0.144))
+_VIRIDIS = (
+    (0.267, 0.005, 0.329),
+    (0.230, 0.322, 0.546),
+    (0.128, 0.567, 0.551),
+    (0.369, 0.789, 0.383),
+    (0.993, 0.906, 0.144),
+)
 _BAR = 64  # colour-bar swatches
 _BAR_SPAN = (0.35, 0.65)  # the bar's ends, as fractions of the image width
 _STRIP = 0.1  # the share of the image height below the particles: colour bar and text
@@ -115,8 +121,21 @@ class FrameRenderer:
             self.bar_rgb[k] = viridis(s)
 
     @ti.kernel
-    def _fill(self, pos: ti.template(), kind: ti.template(), value: ti.types.ndarray(), lo: float, hi: float,
-              scale: float, ox: float, oy: float, vx: float, vy: float, w: float, hgt: float):
+    def _fill(
+        self,
+        pos: ti.template(),
+        kind: ti.template(),
+        value: ti.types.ndarray(),
+        lo: float,
+        hi: float,
+        scale: float,
+        ox: float,
+        oy: float,
+        vx: float,
+        vy: float,
+        w: float,
+        hgt: float,
+    ):
         for i in self.xy:
             x = pos[i]
             px = ti.cast(x[0], ti.f32)
@@ -139,16 +158,26 @@ class FrameRenderer:
     def draw(self, pos, kind, value: np.ndarray, value_range) -> None:
         """Colour the particles; on GGUI, draw them and the colour bar on the canvas."""
         lo, hi = map(float, value_range)
-        self._fill(pos, kind, value.astype(np.float32), lo, hi if hi > lo else lo + 1.0, self.scale,
-                   *self.offset, *self.view_lo, *self.size)
+        self._fill(
+            pos,
+            kind,
+            value.astype(np.float32),
+            lo,
+            hi if hi > lo else lo + 1.0,
+            self.scale,
+            *self.offset,
+            *self.view_lo,
+            *self.size,
+        )
         if self.backend == "ggui":
             self.canvas.set_background_color((1.0, 1.0, 1.0))
             if self.in_3d:
                 self.scene.set_camera(self.camera)
                 self.scene.ambient_light((0.55, 0.55, 0.55))
                 self.scene.point_light(pos=self.light, color=(0.6, 0.6, 0.6))
-                self.scene.particles(self.xyz, radius=self.radius_3d, per_vertex_color=self.rgb,
-                                     per_vertex_radius=self.radius)
+                self.scene.particles(
+                    self.xyz, radius=self.radius_3d, per_vertex_color=self.rgb, per_vertex_radius=self.radius
+                )
                 self.canvas.scene(self.scene)
             else:
                 self.canvas.circles(self.xy, radius=self.radius_px / self.size[1], per_vertex_color=self.rgb)
@@ -188,11 +217,14 @@ class FrameRenderer:
             columns = self.window.get_image_buffer_as_numpy()  # [x, y, rgba], y = 0 at the bottom
         else:
             gui = ti.GUI("taichi-sph", res=self.size, show_gui=False, background_color=0xFFFFFF)
-            for xy, rgb, radius in ((self.xy, self.rgb, self.radius_px), (self.bar_xy, self.bar_rgb,
-                                                                          self.bar_radius_px)):
+            for xy, rgb, radius in (
+                (self.xy, self.rgb, self.radius_px),
+                (self.bar_xy, self.bar_rgb, self.bar_radius_px),
+            ):
                 packed = (np.clip(rgb.to_numpy(), 0, 1) * 255).astype(np.uint32)
-                gui.circles(xy.to_numpy(), radius=radius,
-                            color=(packed[:, 0] << 16) + (packed[:, 1] << 8) + packed[:, 2])
+                gui.circles(
+                    xy.to_numpy(), radius=radius, color=(packed[:, 0] << 16) + (packed[:, 1] << 8) + packed[:, 2]
+                )
             gui.core.update()
             columns = gui.get_image()
         return columns
@@ -223,7 +255,13 @@ def _font(size: int):
 
 def write_legend(folder: Path, field: str, unit: str, value_range, backend: str) -> None:
     folder.mkdir(parents=True, exist_ok=True)
-    legend = {"color_by": field, "unit": unit, "range": list(map(float, value_range)), "colormap": "viridis",
-              "colorbar": "below the particles, low at left, its range written at its ends", "walls": "grey",
-              "renderer": backend}
+    legend = {
+        "color_by": field,
+        "unit": unit,
+        "range": list(map(float, value_range)),
+        "colormap": "viridis",
+        "colorbar": "below the particles, low at left, its range written at its ends",
+        "walls": "grey",
+        "renderer": backend,
+    }
     (folder / "legend.json").write_text(json.dumps(legend, indent=2))

@@ -3,6 +3,7 @@ h and the kernel support, the neighbour grid's box, the wall material, the effec
 step limit and the features the solver compiles in. The scene, the solver, the probes, ``describe``, the viewer and
 the tests read it; nothing else recomputes it.
 """
+
 import math
 from dataclasses import dataclass
 
@@ -13,13 +14,24 @@ from .kernels import Q_MAX
 from .viscosity import effective as effective_viscosity
 from .viscosity.base import Effective
 
-FEATURES = ("gravity", "body_force", "relaxation", "walls", "moving_walls", "wall_friction", "wall_repulsion",
-            "density_diffusion", "shifting", "fixed_dt")  # what the solver compiles in (ti.static), by name
+FEATURES = (
+    "gravity",
+    "body_force",
+    "relaxation",
+    "walls",
+    "moving_walls",
+    "wall_friction",
+    "wall_repulsion",
+    "density_diffusion",
+    "shifting",
+    "fixed_dt",
+)  # what the solver compiles in (ti.static), by name
 
 
 @dataclass(frozen=True)
 class Solid:
     """Wall material: the box [lo, hi], less the box [hollow_lo, hollow_hi] where given (a tank's inside)."""
+
     lo: tuple
     hi: tuple
     hollow_lo: tuple = None
@@ -48,22 +60,37 @@ def resolve(cfg) -> Resolved:
     h = cfg.h
     support = Q_MAX[cfg.kernel.type] * h
     layers = _wall_layers(cfg)
-    solids = ((_tank_solid(cfg, layers),) if cfg.geometry.tank is not None else ()) + \
-        tuple(Solid(tuple(b.lo), tuple(b.hi)) for b in cfg.geometry.walls)
+    solids = ((_tank_solid(cfg, layers),) if cfg.geometry.tank is not None else ()) + tuple(
+        Solid(tuple(b.lo), tuple(b.hi)) for b in cfg.geometry.walls
+    )
     lo, hi, periodic = _grid_box(cfg, solids, support)
     eff = effective_viscosity(cfg)
     walls = bool(solids)
-    on = {"gravity": cfg.gravity is not None and any(cfg.gravity), "body_force": cfg.body_force is not None,
-          "relaxation": cfg.relaxation is not None, "walls": walls,
-          "moving_walls": any(b.velocity and any(b.velocity) for b in cfg.geometry.walls),
-          "wall_friction": walls and cfg.walls.slip == "no_slip",
-          "wall_repulsion": walls and cfg.walls.repulsion > 0,
-          "density_diffusion": DIFFUSION_TERMS[cfg.density_diffusion.type].Model is not None,
-          "shifting": cfg.shifting.type != "none", "fixed_dt": cfg.time.dt is not None}
-    viscous_dt = cfg.time.viscous_factor * h**2 / eff.diffusivity if eff is not None and eff.diffusivity > 0 \
-        else None
-    return Resolved(h=h, support=support, lo=lo, hi=hi, periodic=periodic, solids=solids, wall_layers=layers,
-                    effective=eff, viscous_dt=viscous_dt, features=frozenset(k for k, v in on.items() if v))
+    on = {
+        "gravity": cfg.gravity is not None and any(cfg.gravity),
+        "body_force": cfg.body_force is not None,
+        "relaxation": cfg.relaxation is not None,
+        "walls": walls,
+        "moving_walls": any(b.velocity and any(b.velocity) for b in cfg.geometry.walls),
+        "wall_friction": walls and cfg.walls.slip == "no_slip",
+        "wall_repulsion": walls and cfg.walls.repulsion > 0,
+        "density_diffusion": DIFFUSION_TERMS[cfg.density_diffusion.type].Model is not None,
+        "shifting": cfg.shifting.type != "none",
+        "fixed_dt": cfg.time.dt is not None,
+    }
+    viscous_dt = cfg.time.viscous_factor * h**2 / eff.diffusivity if eff is not None and eff.diffusivity > 0 else None
+    return Resolved(
+        h=h,
+        support=support,
+        lo=lo,
+        hi=hi,
+        periodic=periodic,
+        solids=solids,
+        wall_layers=layers,
+        effective=eff,
+        viscous_dt=viscous_dt,
+        features=frozenset(k for k, v in on.items() if v),
+    )
 
 
 def fluid_span(cfg, axis: int = 0):
@@ -101,8 +128,10 @@ def _grid_box(cfg, solids, support: float):
     periodic = tuple(cfg.domain.periodic or [False] * n)
     if cfg.domain.lo is not None:
         return tuple(map(float, cfg.domain.lo)), tuple(map(float, cfg.domain.hi)), periodic
-    boxes = [(b.lo, list(b.hi[:1]) + [b.hi[1] + (abs(b.wave[0]) if b.wave else 0.0)] + list(b.hi[2:]))
-             for b in cfg.geometry.fluid] + [(s.lo, s.hi) for s in solids]
+    boxes = [
+        (b.lo, list(b.hi[:1]) + [b.hi[1] + (abs(b.wave[0]) if b.wave else 0.0)] + list(b.hi[2:]))
+        for b in cfg.geometry.fluid
+    ] + [(s.lo, s.hi) for s in solids]
     axes = [lattice_axes(a, b, cfg.dx) for a, b in boxes]
     lo = np.array([min(ax[d][0] for ax in axes) for d in range(n)]) - support
     hi = np.array([max(ax[d][-1] for ax in axes) for d in range(n)]) + support

@@ -1,4 +1,5 @@
 """A headless run: config -> scene -> solver -> run folder (frames, diagnostics, snapshots, metrics)."""
+
 import math
 import signal
 import time
@@ -29,10 +30,12 @@ def init_taichi(cfg) -> None:
 
 def describe(cfg, scene, solver) -> list[str]:
     """What the run will compute: particles, resolution, time step and the physics switched on."""
-    lines = [f"case {cfg.name}: {cfg.dim}-D, {len(scene.pos)} particles ({scene.n_fluid} fluid, {scene.n_wall} wall), "
-             f"dx = {cfg.dx:.4g} m, h = {cfg.h:.4g} m ({cfg.kernel.type}), {cfg.precision}, arch {cfg.arch}",
-             f"state equation p = c0^2 (rho - rho0) + p_b: c0 = {cfg.fluid.c0:g} m/s, rho0 = {cfg.fluid.rho0:g}, "
-             f"p_b = {cfg.fluid.p_b:g}"]
+    lines = [
+        f"case {cfg.name}: {cfg.dim}-D, {len(scene.pos)} particles ({scene.n_fluid} fluid, {scene.n_wall} wall), "
+        f"dx = {cfg.dx:.4g} m, h = {cfg.h:.4g} m ({cfg.kernel.type}), {cfg.precision}, arch {cfg.arch}",
+        f"state equation p = c0^2 (rho - rho0) + p_b: c0 = {cfg.fluid.c0:g} m/s, rho0 = {cfg.fluid.rho0:g}, "
+        f"p_b = {cfg.fluid.p_b:g}",
+    ]
     resolved, physics = solver.physics, []
     if resolved.has("gravity"):
         physics.append(f"gravity {cfg.gravity}")
@@ -44,16 +47,20 @@ def describe(cfg, scene, solver) -> list[str]:
         physics.append(f"delta-SPH {cfg.density_diffusion.type} (delta = {cfg.density_diffusion.delta:g})")
     if resolved.has("body_force"):
         bf = cfg.body_force
-        physics.append(f"body force {bf.type} (U0 = {bf.U0:g}, L = {bf.L:g}, x0 = {bf.x0:.4g}, nu = {bf.nu:g}, "
-                       f"sigma = {bf.sigma:g})")
+        physics.append(
+            f"body force {bf.type} (U0 = {bf.U0:g}, L = {bf.L:g}, x0 = {bf.x0:.4g}, nu = {bf.nu:g}, "
+            f"sigma = {bf.sigma:g})"
+        )
     if resolved.has("relaxation"):
         lo, hi = cfg.relaxation.interior
         physics.append(f"buffer zones at the exact flow outside {lo:.4g} <= x <= {hi:.4g}")
     lines.append("physics: " + (", ".join(physics) if physics else "none beyond pressure"))
     lines.append(viscosity_line(cfg, resolved.effective))
     clock = solver.clock()
-    lines.append(f"time step {clock.dt:.4g} s (limited by {clock.dt_limit}); about "
-                 f"{math.ceil(cfg.time.end / clock.dt)} steps to t = {cfg.time.end:g} s")
+    lines.append(
+        f"time step {clock.dt:.4g} s (limited by {clock.dt_limit}); about "
+        f"{math.ceil(cfg.time.end / clock.dt)} steps to t = {cfg.time.end:g} s"
+    )
     return lines
 
 
@@ -62,8 +69,10 @@ def viscosity_line(cfg, eff) -> str:
         return f"viscosity: {cfg.viscosity.model} (inviscid)"
     name = " + ".join([cfg.viscosity.model] + [f"{key} term" for key in addons_of(cfg)])
     form = " (kinematic: nu, lambda / rho constant)" if eff.kinematic else ""
-    text = (f"viscosity: {name}{form}: shear nu = {eff.nu:.4g} m^2/s (mu = {eff.mu:.4g} Pa s), "
-            f"second viscosity lambda = {eff.lam:.4g} Pa s, bulk kappa = {eff.kappa:.4g} Pa s")
+    text = (
+        f"viscosity: {name}{form}: shear nu = {eff.nu:.4g} m^2/s (mu = {eff.mu:.4g} Pa s), "
+        f"second viscosity lambda = {eff.lam:.4g} Pa s, bulk kappa = {eff.kappa:.4g} Pa s"
+    )
     re = reynolds(cfg, eff)
     if re is not None:
         text += f"; Re = U L / nu = {re:.4g}"
@@ -134,8 +143,10 @@ class Run:
             output.write_text(folder / "config.yaml", config_mod.dump(cfg))
         for line in describe(cfg, self.scene, self.solver):
             echo(line)
-        echo(f"run folder: {folder}" + (f" (resumed from {resume_from.name}, t = {self.solver.t:.6g})"
-                                        if self.resumed else ""))
+        echo(
+            f"run folder: {folder}"
+            + (f" (resumed from {resume_from.name}, t = {self.solver.t:.6g})" if self.resumed else "")
+        )
         self.renderer = None
         if cfg.output.frame_interval is not None:
             self.renderer = renderer_for(cfg, self.scene)
@@ -149,9 +160,17 @@ class Run:
         path = self.folder / "snapshots" / name
         state = self.solver.checkpoint()
         state["p"] = self.solver.eos.pressure(state["rho"])
-        output.write_snapshot(path, {**state, "frame_count": self.frame_count, "snap_count": self.snap_count,
-                                     "next_frame": self.frames.next, "next_snapshot": self.snaps.next,
-                                     "next_gauge_row": self.gauge_rows.next})
+        output.write_snapshot(
+            path,
+            {
+                **state,
+                "frame_count": self.frame_count,
+                "snap_count": self.snap_count,
+                "next_frame": self.frames.next,
+                "next_snapshot": self.snaps.next,
+                "next_gauge_row": self.gauge_rows.next,
+            },
+        )
         if self.cfg.output.vtk:
             output.write_vtu(path.with_suffix(".vtu"), state)
         return path
@@ -215,8 +234,11 @@ class Run:
                 now = time.perf_counter()
                 if now - last_progress >= cfg.output.progress_interval:
                     last_progress = now
-                    self.echo(_progress(clock, cfg, len(self.scene.pos), now - self.wall0,
-                                        clock.steps - self.steps0, since, now))
+                    self.echo(
+                        _progress(
+                            clock, cfg, len(self.scene.pos), now - self.wall0, clock.steps - self.steps0, since, now
+                        )
+                    )
                 if since is None:
                     since = (now, clock.t)
         finally:
@@ -243,9 +265,16 @@ class Run:
             values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
             if self.frame_count == 0:
                 write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend)
-            self.renderer.render(solver.p.pos, solver.p.kind, values, vrange,
-                                 self.folder / "frames" / f"frame_{self.frame_count:05d}.png", cfg.output.color_by,
-                                 unit, t)
+            self.renderer.render(
+                solver.p.pos,
+                solver.p.kind,
+                values,
+                vrange,
+                self.folder / "frames" / f"frame_{self.frame_count:05d}.png",
+                cfg.output.color_by,
+                unit,
+                t,
+            )
             self.frame_count += 1
         if self.gauge_rows.due(t):  # gauges at a rate of their own (probes.pressure_interval)
             for probe in self.probes:
@@ -264,15 +293,26 @@ class Run:
         if status == "failed":
             state = solver.last_good()
             if state is not None:
-                output.write_snapshot(self.folder / "snapshots" / "last_good.npz",
-                                      {**state, "p": solver.eos.pressure(state["rho"])})
+                output.write_snapshot(
+                    self.folder / "snapshots" / "last_good.npz", {**state, "p": solver.eos.pressure(state["rho"])}
+                )
         else:
             saved = self._checkpoint("final.npz" if status == "done" else "interrupted.npz")
-        metrics = {"case": cfg.name, "viscous_model": cfg.viscosity.model, "dim": cfg.dim, "dx": cfg.dx,
-                   "h": cfg.h, "particles": len(self.scene.pos), "fluid_particles": self.scene.n_fluid,
-                   "steps": clock.steps, "t_end": clock.t, "wall_s": wall,
-                   "particle_steps_per_s": len(self.scene.pos) * steps / max(wall, 1e-9),
-                   "frames": self.frame_count, "status": {"done": "ok"}.get(status, status)}
+        metrics = {
+            "case": cfg.name,
+            "viscous_model": cfg.viscosity.model,
+            "dim": cfg.dim,
+            "dx": cfg.dx,
+            "h": cfg.h,
+            "particles": len(self.scene.pos),
+            "fluid_particles": self.scene.n_fluid,
+            "steps": clock.steps,
+            "t_end": clock.t,
+            "wall_s": wall,
+            "particle_steps_per_s": len(self.scene.pos) * steps / max(wall, 1e-9),
+            "frames": self.frame_count,
+            "status": {"done": "ok"}.get(status, status),
+        }
         eff = solver.physics.effective
         if eff is not None:
             metrics.update(nu=eff.nu, mu=eff.mu, lambda_=eff.lam, kappa=eff.kappa, Re=reynolds(cfg, eff))
@@ -283,15 +323,21 @@ class Run:
             metrics["error"] = self.error
         output.write_metrics(self.folder / "metrics.json", metrics)
         if status == "failed":
-            raise SimulationError(f"{self.error}; run stopped at step {clock.steps}. Last good state: "
-                                  f"{self.folder / 'snapshots' / 'last_good.npz'}; diagnostics kept in "
-                                  f"{self.folder / 'diagnostics.csv'}")
+            raise SimulationError(
+                f"{self.error}; run stopped at step {clock.steps}. Last good state: "
+                f"{self.folder / 'snapshots' / 'last_good.npz'}; diagnostics kept in "
+                f"{self.folder / 'diagnostics.csv'}"
+            )
         if status == "interrupted":
-            self.echo(f"stopped at t = {clock.t:.6g} (step {clock.steps}); state saved in {saved}. "
-                      f"Continue with: taichi-sph run --resume {self.folder}")
+            self.echo(
+                f"stopped at t = {clock.t:.6g} (step {clock.steps}); state saved in {saved}. "
+                f"Continue with: taichi-sph run --resume {self.folder}"
+            )
         else:
-            self.echo(f"done: {steps} steps, {wall:.1f} s wall, {metrics['particle_steps_per_s']:.3g} "
-                      f"particle-steps/s, {self.frame_count} frames in {self.folder / 'frames'}")
+            self.echo(
+                f"done: {steps} steps, {wall:.1f} s wall, {metrics['particle_steps_per_s']:.3g} "
+                f"particle-steps/s, {self.frame_count} frames in {self.folder / 'frames'}"
+            )
         return RunResult(folder=self.folder, metrics=metrics)
 
 
@@ -340,5 +386,7 @@ def _progress(clock, cfg, n_total: int, wall: float, steps: int, since, now: flo
     eta = ""
     if since is not None and clock.t > since[1]:
         eta = f"  ETA {(now - since[0]) * (cfg.time.end - clock.t) / (clock.t - since[1]):.0f} s"
-    return (f"t = {clock.t:.4g}/{cfg.time.end:g} s  step {clock.steps}  dt = {clock.dt:.3g} ({clock.dt_limit})  "
-            f"{rate:.3g} particle-steps/s{eta}")
+    return (
+        f"t = {clock.t:.4g}/{cfg.time.end:g} s  step {clock.steps}  dt = {clock.dt:.3g} ({clock.dt_limit})  "
+        f"{rate:.3g} particle-steps/s{eta}"
+    )

@@ -1,6 +1,7 @@
 """Sums that run over a whole simulation on the device (t, the viscous and delta-SPH work): in f64 where the
 backend has 64-bit floats, else an f32 Kahan sum (Kahan 1965: value + compensation, error O(eps) instead of
 O(n eps) after n additions)."""
+
 import taichi as ti
 
 

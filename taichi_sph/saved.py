@@ -1,5 +1,6 @@
 """The fields a checkpoint holds, a copy of them on the device (the last good state of a run), and one kernel that
 moves all of them to or from numpy at once (a field's to_numpy or from_numpy compiles a kernel per field)."""
+
 import numpy as np
 import taichi as ti
 
@@ -21,12 +22,14 @@ class SavedState:
                 self._columns.append((name, width, size))
                 width += max(size, 1)
         self._width = width
-        self._layout = tuple(next(((col, size) for n, col, size in self._columns if n == name), (0, -1))
-                             for name, _ in self.saved)  # per saved field: first column and width (-1: kind)
+        self._layout = tuple(
+            next(((col, size) for n, col, size in self._columns if n == name), (0, -1)) for name, _ in self.saved
+        )  # per saved field: first column and width (-1: kind)
 
     @ti.kernel
-    def _transfer(self, table: ti.types.ndarray(), kinds: ti.types.ndarray(), source: ti.template(),
-                  out: ti.template()):
+    def _transfer(
+        self, table: ti.types.ndarray(), kinds: ti.types.ndarray(), source: ti.template(), out: ti.template()
+    ):
         """table (n x columns) and kinds <- the fields (source 0) or their copies (1); with out False, ->."""
         ti.loop_config(serialize=self.p.serial)
         for i in range(self.p.n):
@@ -64,7 +67,7 @@ class SavedState:
         self._transfer(table, kinds, int(copy), True)
         data = {"kind": kinds.astype(np.int8)}
         for name, col, size in self._columns:
-            data[name] = np.ascontiguousarray(table[:, col] if size == 0 else table[:, col:col + size])
+            data[name] = np.ascontiguousarray(table[:, col] if size == 0 else table[:, col : col + size])
         return data
 
     def put(self, data: dict) -> None:
@@ -72,5 +75,5 @@ class SavedState:
         table = np.zeros((self.p.n, self._width), self.p.real)
         for name, col, size in self._columns:
             if name in data:
-                table[:, col:col + max(size, 1)] = np.asarray(data[name]).reshape(self.p.n, -1)
+                table[:, col : col + max(size, 1)] = np.asarray(data[name]).reshape(self.p.n, -1)
         self._transfer(table, np.asarray(data["kind"], np.int32), 0, False)

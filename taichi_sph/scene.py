@@ -9,6 +9,7 @@ p = rho0 U^2 (R^2 - r^2) / 2), ``acoustic_wave`` (u = U sin(k (x - x_lo)),
 k = 2 pi / domain length, rho = rho0: a standing acoustic wave) and ``decelerating_channel`` (the exact flow of
 ``body_force`` at t = 0, on a lattice stretched along x so that the spacing is 1 / rho: equal masses).
 """
+
 from __future__ import annotations
 
 import math
@@ -88,6 +89,7 @@ def fluid_points(block, dx: float) -> np.ndarray:
 def estimate_count(cfg: CaseConfig) -> int:
     """The particles of the case, from its geometry alone (nothing allocated): blocks as full boxes of lattice
     points, a tank as its wall shell."""
+
     def points(lo, hi) -> int:
         return math.prod(max(1, round((b - a) / cfg.dx)) for a, b in zip(lo, hi))
 
@@ -105,9 +107,11 @@ def check_memory(cfg: CaseConfig) -> None:
     need = count * BYTES_PER_PARTICLE * cfg.dim * (2 if cfg.precision == "f64" else 1)
     available = _available_memory()
     if available is not None and need > 0.8 * available:
-        raise ConfigError(f"dx: at dx = {cfg.dx:g} the case has about {count:.3g} particles, about "
-                          f"{need / 2**30:.3g} GiB of memory; this machine has {available / 2**30:.3g} GiB "
-                          f"available (a larger dx, or a smaller geometry, fits)")
+        raise ConfigError(
+            f"dx: at dx = {cfg.dx:g} the case has about {count:.3g} particles, about "
+            f"{need / 2**30:.3g} GiB of memory; this machine has {available / 2**30:.3g} GiB "
+            f"available (a larger dx, or a smaller geometry, fits)"
+        )
 
 
 def _available_memory() -> float | None:
@@ -152,9 +156,10 @@ def build(cfg: CaseConfig) -> Scene:
     kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.int8)
     mass = rho * dx**n
     if mass_f is not None:
-        mass[:len(fluid)] = mass_f
-    return Scene(pos=pos, vel=vel, rho=rho, mass=mass, kind=kind, lo=lo, hi=hi, periodic=periodic,
-                 solids=list(physics.solids))
+        mass[: len(fluid)] = mass_f
+    return Scene(
+        pos=pos, vel=vel, rho=rho, mass=mass, kind=kind, lo=lo, hi=hi, periodic=periodic, solids=list(physics.solids)
+    )
 
 
 def channel_lattice(cfg: CaseConfig, x: np.ndarray):
@@ -200,7 +205,6 @@ def _initial(cfg: CaseConfig, x: np.ndarray, tops: np.ndarray, lo, hi):
         vel[:, 0] = flow.velocity(x[:, 0], x[:, 1], 0.0)
         p = _state_equation(cfg).pressure(flow.density(x[:, 0]))
     return p, vel
-
 
 
 def _state_equation(cfg) -> StateEquation:

@@ -17,6 +17,7 @@ device (clock.py), and the host reads the clock once per batch of steps and the 
 terms a scene asks for are compiled in (``ti.static``) and allocated. The relaxation zones' resets (velocity at
 x^(n+1/2) and x^(n+1), density at x^(n+1)) put energy in: ``relaxed`` in the budget (ledger.py).
 """
+
 import time
 
 import numpy as np
@@ -54,34 +55,73 @@ class Solver:
         # with walls, fluid and wall particles are listed apart (each pair body runs over its own kind), and the
         # force pass's scan runs apart from its bodies (neighbors.py)
         walls = physics.has("walls")
-        self.grid = CellGrid(n, cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support, SKIN * cfg.h,
-                             cfg.dx if walls else 0.0, dtype, self.p.kind if walls else None)
+        self.grid = CellGrid(
+            n,
+            cfg.dim,
+            scene.lo,
+            scene.hi,
+            scene.periodic,
+            self.kernel.support,
+            SKIN * cfg.h,
+            cfg.dx if walls else 0.0,
+            dtype,
+            self.p.kind if walls else None,
+        )
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
         self.walls = self._walls(cfg) if walls else None
         self.has_walls = walls
-        self.crossing = WallCrossing(self.p, physics.solids, physics.periodic,
-                                     cfg.stop_if.wall_penetration * cfg.dx) if walls else None
+        self.crossing = (
+            WallCrossing(self.p, physics.solids, physics.periodic, cfg.stop_if.wall_penetration * cfg.dx)
+            if walls
+            else None
+        )
         self.density_terms = diffusion.terms(cfg, self.p)  # delta-SPH (diffusion/base.py)
         # sums and clocks: f64 where the backend has it, else f32 (compensated where they run over the whole run)
         has_f64 = backend.has_f64()
         self.real_sum = real = ti.f64 if has_f64 else ti.f32
-        self.forces = forces.terms(forces.Context(cfg, physics, self.p, self.kernel, self.grid, self.eos, self.walls,
-                                                  self.viscous, real, not has_f64))
+        self.forces = forces.terms(
+            forces.Context(
+                cfg, physics, self.p, self.kernel, self.grid, self.eos, self.walls, self.viscous, real, not has_f64
+            )
+        )
         self.timeline = StepClock(cfg, physics, self.grid.margin, dtype, real, not has_f64)
-        self.relaxation = Relaxation(cfg.relaxation.interior, ChannelForce(exact_flow(cfg)), self.p, self.eos, real,
-                                     self.grid.wrap) if physics.has("relaxation") else None
+        self.relaxation = (
+            Relaxation(cfg.relaxation.interior, ChannelForce(exact_flow(cfg)), self.p, self.eos, real, self.grid.wrap)
+            if physics.has("relaxation")
+            else None
+        )
         self.has_relaxation = self.relaxation is not None
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self._ledger(real, not has_f64)
-        self.passes = Passes(self.p, self.grid, self.kernel, self.eos, self.walls, self.density_terms, self.viscous,
-                             self.forces, self.timeline, real)
+        self.passes = Passes(
+            self.p,
+            self.grid,
+            self.kernel,
+            self.eos,
+            self.walls,
+            self.density_terms,
+            self.viscous,
+            self.forces,
+            self.timeline,
+            real,
+        )
         self.movers = self.passes.movers
         self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
-        self.state = SavedState(self.p, (("pos", self.p.pos), ("vel", self.p.vel), ("rho", self.p.rho),
-                                         ("mass", self.p.mass), ("kind", self.p.kind), ("acc", self.p.acc),
-                                         ("drho", self.p.drho)) + self.passes.carried)
+        self.state = SavedState(
+            self.p,
+            (
+                ("pos", self.p.pos),
+                ("vel", self.p.vel),
+                ("rho", self.p.rho),
+                ("mass", self.p.mass),
+                ("kind", self.p.kind),
+                ("acc", self.p.acc),
+                ("drho", self.p.drho),
+            )
+            + self.passes.carried,
+        )
         self._kept_clock = None  # the clocks of the state kept on the device
         self.vorticity = Vorticity(self.p, self.grid, self.kernel)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
@@ -102,8 +142,9 @@ class Solver:
             dummy = "no_slip"
         elif any(term.at_free_slip_walls for term in self.viscous):
             dummy = "free_slip"
-            normals = WallNormals(physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid],
-                                  physics.support)
+            normals = WallNormals(
+                physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid], physics.support
+            )
         g = cfg.gravity if physics.has("gravity") else None
         return AdamiWalls(self.p, self.grid, self.kernel, self.eos, g, dummy, normals)
 
@@ -111,8 +152,11 @@ class Solver:
         """The energy budget's running sums (the terms', delta-SPH's, the relaxation's), the readouts and the
         health checks, and the diagnostics row they are read into."""
         self.diffused = Running(real, compensated)
-        running = {"t": self.timeline.time, "dissipated": Running(real, compensated),  # 0 without viscosity
-                   "diffused": self.diffused}
+        running = {
+            "t": self.timeline.time,
+            "dissipated": Running(real, compensated),  # 0 without viscosity
+            "diffused": self.diffused,
+        }
         for term in self.forces:
             running.update(term.running)
         if self.has_relaxation:  # the energy the buffer zones put in
@@ -205,11 +249,20 @@ class Solver:
 
         def relaxed(func):
             return (("integrate", func),) if relax else ()
-        steps = (("integrate", self.timeline.begin), ("integrate", self._half_drift), *relaxed(self._relax_midpoint),
-                 ("density", self.passes.density_pass),  # at x^(n+1/2), v^(n+1/2), on the cell lists of x^n
-                 ("integrate", self._drift), *relaxed(self._relax_density), ("neighbours", self._sort),
-                 ("forces", self.passes.force_pass),  # at x^(n+1), rho^(n+1)
-                 ("integrate", self._end_kick), *relaxed(self._relax_velocity), ("integrate", self._finish))
+
+        steps = (
+            ("integrate", self.timeline.begin),
+            ("integrate", self._half_drift),
+            *relaxed(self._relax_midpoint),
+            ("density", self.passes.density_pass),  # at x^(n+1/2), v^(n+1/2), on the cell lists of x^n
+            ("integrate", self._drift),
+            *relaxed(self._relax_density),
+            ("neighbours", self._sort),
+            ("forces", self.passes.force_pass),  # at x^(n+1), rho^(n+1)
+            ("integrate", self._end_kick),
+            *relaxed(self._relax_velocity),
+            ("integrate", self._finish),
+        )
         if self.movers:
             steps += (("shifting", self._shift), ("neighbours", self._sort))
         return steps

@@ -10,6 +10,7 @@ dynamic form's limit is then (mu lap(v) + ...) / rho_i, the kinematic form's (``
 rho_i nu) nu lap(v) + ..., whatever rho_i. Kinematic samples take A = 0.1 unless told, as only a varying density
 tells the forms apart.
 """
+
 import math
 
 import numpy as np
@@ -38,11 +39,18 @@ def wave_field(x: np.ndarray):
 def periodic_case(dim: int, nx: int, h_over_dx: float, viscosity: dict, periodic: bool = True):
     """nx^dim particles of unit density filling the unit box; without periodicity the grid has room around it."""
     pad = 0.0 if periodic else 0.5
-    raw = {"name": "verify", "dim": dim, "dx": 1.0 / nx, "precision": "f64",
-           "kernel": {"type": "wendland_c2", "h_over_dx": h_over_dx}, "fluid": {"rho0": 1.0, "c0": 10.0},
-           "domain": {"lo": [-pad] * dim, "hi": [1.0 + pad] * dim, "periodic": [periodic] * dim},
-           "geometry": {"fluid": [{"lo": [0.0] * dim, "hi": [1.0] * dim}]},
-           "viscosity": viscosity, "time": {"end": 1.0}}
+    raw = {
+        "name": "verify",
+        "dim": dim,
+        "dx": 1.0 / nx,
+        "precision": "f64",
+        "kernel": {"type": "wendland_c2", "h_over_dx": h_over_dx},
+        "fluid": {"rho0": 1.0, "c0": 10.0},
+        "domain": {"lo": [-pad] * dim, "hi": [1.0 + pad] * dim, "periodic": [periodic] * dim},
+        "geometry": {"fluid": [{"lo": [0.0] * dim, "hi": [1.0] * dim}]},
+        "viscosity": viscosity,
+        "time": {"end": 1.0},
+    }
     cfg = config.from_raw(raw)
     if periodic:
         case.check_periodic_span(cfg)
@@ -91,8 +99,9 @@ def wave_of(viscosity: dict, amplitude: float | None) -> float:
     return KINEMATIC_DENSITY_WAVE if viscosity.get("form") == "kinematic" else 0.0
 
 
-def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb: float = 0.0, seed: int = 1,
-                   wave: float = 0.0):
+def operator_error(
+    viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb: float = 0.0, seed: int = 1, wave: float = 0.0
+):
     """Relative rms error of a_visc against the continuum limit, on a (perturbed) periodic lattice, with a density
     wave of amplitude ``wave``."""
     cfg = periodic_case(dim, nx, h_over_dx, viscosity)
@@ -111,8 +120,7 @@ def operator_error(viscosity: dict, dim: int, nx: int, h_over_dx: float, perturb
     return cfg.h, float(np.sqrt(np.mean(np.sum((acc - exact) ** 2, axis=1)) / np.mean(np.sum(exact**2, axis=1))))
 
 
-def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: float = 0.0,
-                density: float | None = None):
+def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: float = 0.0, density: float | None = None):
     """Rows (model, dim, lattice, nx, h, error, observed order vs the previous row); ``density``: the density
     wave's amplitude (default: ``wave_of``)."""
     rows, prev = [], None
@@ -130,6 +138,7 @@ def convergence(name: str, dim: int, resolutions, h_over_dx: float, perturb: flo
 def format_table(rows) -> str:
     lines = [f"{'model':26s} {'dim':>3s} {'lattice':26s} {'nx':>4s} {'h':>9s} {'rel. error':>11s} {'order':>6s}"]
     for name, dim, lattice, nx, h, err, order in rows:
-        lines.append(f"{name:26s} {dim:3d} {lattice:26s} {nx:4d} {h:9.4g} {err:11.3e} "
-                     f"{'' if order is None else f'{order:6.2f}'}")
+        lines.append(
+            f"{name:26s} {dim:3d} {lattice:26s} {nx:4d} {h:9.4g} {err:11.3e} {'' if order is None else f'{order:6.2f}'}"
+        )
     return "\n".join(lines)

@@ -5,6 +5,7 @@ Keys: space pause/resume, n (or right arrow) one step while paused, r reset, c n
 the bulk term where the model takes it), s screenshot,
 q or Escape quit. The panel shows t, dt and its limit, particle-steps/s and the energy.
 """
+
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -113,9 +114,13 @@ class Viewer:
             if not self.paused:
                 self._advance()
             state = self.solver.arrays()
-            values, _, vrange = color_values(self.cfg, self.solver, state, self.field,
-                                             self.cfg.output.color_range if self.field == self.cfg.output.color_by
-                                             else None)
+            values, _, vrange = color_values(
+                self.cfg,
+                self.solver,
+                state,
+                self.field,
+                self.cfg.output.color_range if self.field == self.cfg.output.color_by else None,
+            )
             self.renderer.draw(self.solver.p.pos, self.solver.p.kind, values, vrange)
             self._panel()
             if self._screenshot:

@@ -1,5 +1,6 @@
 """What a person sees of a run: the colouring of the particles (field, unit, range), the view box of the frames,
 the renderer of a case, and frames drawn anew from a run's snapshots."""
+
 import shutil
 import subprocess
 from pathlib import Path
@@ -41,8 +42,15 @@ def color_values(cfg, solver, state, field: str, value_range=None):
 
 def renderer_for(cfg, scene, window=None) -> FrameRenderer:
     """The case's frame renderer (offscreen, or into a shown ``window``)."""
-    return FrameRenderer(len(scene.pos), cfg.dim, *view_box(cfg, scene), cfg.dx, cfg.output.image_size,
-                         cfg.output.renderer, window=window)
+    return FrameRenderer(
+        len(scene.pos),
+        cfg.dim,
+        *view_box(cfg, scene),
+        cfg.dx,
+        cfg.output.image_size,
+        cfg.output.renderer,
+        window=window,
+    )
 
 
 def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo=print) -> Path:
@@ -66,8 +74,9 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
         if k == 0:
             write_legend(out, field, unit, vrange, renderer.backend)
             value_range = vrange  # one range for the whole sequence
-        renderer.render(solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png", field, unit,
-                        float(data["t"]))
+        renderer.render(
+            solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png", field, unit, float(data["t"])
+        )
         k += 1
     renderer.flush()
     echo(f"{k} frames in {out}")
@@ -76,8 +85,23 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
         if ffmpeg is None:
             echo("no ffmpeg on this machine: no MP4 (the PNG frames are there)")
         else:
-            subprocess.run([ffmpeg, "-y", "-loglevel", "error", "-framerate", "10", "-i", str(out / "frame_%05d.png"),
-                            "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(out / f"{field}.mp4")],
-                           check=True)
+            subprocess.run(
+                [
+                    ffmpeg,
+                    "-y",
+                    "-loglevel",
+                    "error",
+                    "-framerate",
+                    "10",
+                    "-i",
+                    str(out / "frame_%05d.png"),
+                    "-pix_fmt",
+                    "yuv420p",
+                    "-vf",
+                    "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                    str(out / f"{field}.mp4"),
+                ],
+                check=True,
+            )
             echo(f"movie: {out / f'{field}.mp4'}")
     return out

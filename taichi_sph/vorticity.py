@@ -1,5 +1,6 @@
 """Vorticity of every particle, curl v_i = sum_j V_j (v_j - v_i) x grad_i W_ij over fluid neighbours j
 (2-D: its z component; 3-D: its magnitude), 0 on walls: a field for frames, not a term of the step."""
+
 import numpy as np
 import taichi as ti
 
@@ -19,8 +20,9 @@ class Vorticity:
             if ti.static(self.p.dim == 2):
                 acc[2] += dv[1] * g[0] - dv[0] * g[1]
             else:
-                acc += ti.Vector([g[1] * dv[2] - g[2] * dv[1], g[2] * dv[0] - g[0] * dv[2],
-                                  g[0] * dv[1] - g[1] * dv[0]])
+                acc += ti.Vector(
+                    [g[1] * dv[2] - g[2] * dv[1], g[2] * dv[0] - g[0] * dv[2], g[0] * dv[1] - g[1] * dv[0]]
+                )
 
     @ti.kernel
     def _fill(self, out: ti.types.ndarray()):

@@ -9,6 +9,7 @@ normal component (an impermeable wall without shear stress), with n the wall's n
 (``WallNormals``). At free-slip walls only the terms that ask for it (``Term.at_free_slip_walls``) interact.
 The continuity equation sees the prescribed wall velocity v_w.
 """
+
 import taichi as ti
 
 from .particles import FLUID, WALL
@@ -82,9 +83,16 @@ class WallNormals:
 
     def __init__(self, solids, periodic, fluid_boxes, support: float):
         self.dim = len(periodic)
-        self.solids = tuple((tuple(map(float, s.lo)), tuple(map(float, s.hi)), s.hollow_lo is not None,
-                             (tuple(map(float, s.hollow_lo or s.lo)), tuple(map(float, s.hollow_hi or s.hi))),
-                             self._wet_faces(s, periodic, fluid_boxes, support)) for s in solids)
+        self.solids = tuple(
+            (
+                tuple(map(float, s.lo)),
+                tuple(map(float, s.hi)),
+                s.hollow_lo is not None,
+                (tuple(map(float, s.hollow_lo or s.lo)), tuple(map(float, s.hollow_hi or s.hi))),
+                self._wet_faces(s, periodic, fluid_boxes, support),
+            )
+            for s in solids
+        )
 
     @staticmethod
     def _wet_faces(solid, periodic, fluid_boxes, support):

@@ -1,4 +1,5 @@
 """Running a shipped case from a test, quietly, in a temporary folder."""
+
 import numpy as np
 
 from taichi_sph import config

@@ -2,6 +2,7 @@
 wall impact at a size that is no multiple of 4, and a Taylor-Green vortex, on Vulkan (in CI Mesa's software driver,
 which compiles the SPIR-V a GPU would get), agree with the CPU run to f32 round-off after hundreds of steps (state
 and diagnostics row); f64 on a backend without 64-bit floats is one clear line."""
+
 import os
 import subprocess
 import sys
@@ -37,19 +38,24 @@ def nearest(pos, others):
     particles of one run against the other's)."""
     index, distance = np.empty(len(pos), int), np.empty(len(pos))
     for start in range(0, len(pos), 1000):
-        d2 = ((pos[start:start + 1000, None, :] - others[None, :, :])**2).sum(axis=-1)
-        index[start:start + 1000] = d2.argmin(axis=1)
-        distance[start:start + 1000] = np.sqrt(d2.min(axis=1))
+        d2 = ((pos[start : start + 1000, None, :] - others[None, :, :]) ** 2).sum(axis=-1)
+        index[start : start + 1000] = d2.argmin(axis=1)
+        distance[start : start + 1000] = np.sqrt(d2.min(axis=1))
     return index, distance
 
 
 # the shipped dam break and wall impact: the sizes at which Vulkan went wrong (light loops run serially: Mesa's
 # software Vulkan ends a shader invocation's loops after 65 535 iterations in all); the wall impact at H/dx = 25
 # has 2 618 particles (an i8 field of that length had its last 2 bytes under the next field on Vulkan)
-@pytest.mark.parametrize("case, overrides, steps", [("dam_break", [], 200),
-                                                    ("dam_break_wall_impact", [], 200),
-                                                    ("dam_break_wall_impact", ["params.H_over_dx=25"], 100),
-                                                    ("taylor_green", ["params.nx=20"], 20)])
+@pytest.mark.parametrize(
+    "case, overrides, steps",
+    [
+        ("dam_break", [], 200),
+        ("dam_break_wall_impact", [], 200),
+        ("dam_break_wall_impact", ["params.H_over_dx=25"], 100),
+        ("taylor_green", ["params.nx=20"], 20),
+    ],
+)
 def test_vulkan_run_agrees_with_the_cpu_run(case, overrides, steps):
     vulkan_or_skip()
     (cpu, row_cpu), (gpu, row_gpu) = (run_steps(case, overrides, arch, steps) for arch in ("cpu", "vulkan"))
@@ -71,11 +77,28 @@ def test_vulkan_run_agrees_with_the_cpu_run(case, overrides, steps):
 
 def test_f64_on_a_backend_without_it_is_one_clear_line(tmp_path):
     vulkan_or_skip()
-    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--arch", "vulkan",
-                          "--set", "precision=f64", "--out", str(tmp_path / "run")],
-                         capture_output=True, text=True, cwd=ROOT, timeout=120)
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "taichi_sph",
+            "run",
+            str(CASES / "dam_break.yaml"),
+            "--arch",
+            "vulkan",
+            "--set",
+            "precision=f64",
+            "--out",
+            str(tmp_path / "run"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert res.returncode == 1
     assert "Traceback" not in res.stderr
-    assert res.stderr.strip().splitlines() == ["taichi-sph: error: precision f64: the vulkan backend has no 64-bit "
-                                               "floats; use precision: f32 (or arch: cpu)"]
+    assert res.stderr.strip().splitlines() == [
+        "taichi-sph: error: precision f64: the vulkan backend has no 64-bit floats; use precision: f32 (or arch: cpu)"
+    ]
     assert not (tmp_path / "run").exists()

@@ -1,4 +1,5 @@
 """Bad input: one clear line naming the file, the line, the key path, the value and what was expected."""
+
 import subprocess
 import sys
 
@@ -42,8 +43,10 @@ BAD = [  # (case text, fragments the message must contain)
     (drop_key(DAM, "geometry"), ["geometry: missing required key"]),
     (set_key(DAM, "geometry.fluid", []), ["geometry.fluid: the case has no fluid block"]),
     (set_key(DAM, "geometry.fluid.0.hi", [1.0, 0.2]), ["geometry.fluid.0: block", "lies outside geometry.tank"]),
-    (set_key(DAM, "viscosity.model", "moris"), ["unknown viscous model 'moris' (did you mean 'morris'?)",
-                                                f"known models: {', '.join(VISCOSITY_MODELS)}"]),
+    (
+        set_key(DAM, "viscosity.model", "moris"),
+        ["unknown viscous model 'moris' (did you mean 'morris'?)", f"known models: {', '.join(VISCOSITY_MODELS)}"],
+    ),
     (set_key(DAM, "viscosity", {"model": "none", "bulk": {"kappa": 1.0}}), ["viscosity.bulk", "monaghan_gingold"]),
     (set_key(DAM, "viscosity", {"model": "morris", "nu": 1e-6, "mu": 1e-3}), ["exactly one of nu (m^2/s) or mu"]),
     (set_key(DAM, "kernel.type", "wendland"), ["kernel.type: expected one of 'wendland_c2'", "got 'wendland'"]),
@@ -82,24 +85,38 @@ TG = (CASES / "taylor_green.yaml").read_text()
 CHANNEL = (CASES / "decelerating_channel.yaml").read_text()
 
 
-@pytest.mark.parametrize("text, fragment", [
-    (set_key(DAM, "probes.taylor_green", True), "probes.taylor_green: needs initial.type: taylor_green"),
-    (set_key(DAM, "gravity", [0.0, 0.0]), "probes.front: the surge-front probe needs gravity"),
-    (set_key(TG, "viscosity", {"model": "none"}), "probes.taylor_green: needs initial.type: taylor_green and a "
-                                                  "viscous model"),
-    (set_key(TG, "params.nx", 10), "domain.hi: periodic axis 0 is 1 long; the neighbour grid needs at least 1.025"),
-    (set_key(DAM, "probes.pressure", [{"name": "P1", "position": [0.5]}]),
-     "probes.pressure: 0.position: expected 2 coordinates (dim = 2), got 1"),
-    (set_key(DAM, "probes.height", [{"name": "t", "x": 0.1}]),
-     "probes.height: gauge names must be distinct and not 't'"),
-    (set_key(CHANNEL, "body_force", None), "initial.type: needs body_force (type: decelerating_channel)"),
-    (set_key(set_key(CHANNEL, "body_force", None), "initial.type", "rest"), "relaxation: needs body_force"),
-    (set_key(set_key(set_key(CHANNEL, "body_force", None), "initial.type", "rest"), "relaxation", None),
-     "probes.channel_decay: needs body_force"),
-    (set_key(CHANNEL, "relaxation.interior", ["-X + 0.05", "X - 0.05"]),
-     "relaxation.interior: the buffers between it and the seam are 0.05 wide; expected at least one kernel support"),
-    (set_key(CHANNEL, "body_force.sigma", -3), "body_force.sigma: expected a number > -2"),
-])
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        (set_key(DAM, "probes.taylor_green", True), "probes.taylor_green: needs initial.type: taylor_green"),
+        (set_key(DAM, "gravity", [0.0, 0.0]), "probes.front: the surge-front probe needs gravity"),
+        (
+            set_key(TG, "viscosity", {"model": "none"}),
+            "probes.taylor_green: needs initial.type: taylor_green and a viscous model",
+        ),
+        (set_key(TG, "params.nx", 10), "domain.hi: periodic axis 0 is 1 long; the neighbour grid needs at least 1.025"),
+        (
+            set_key(DAM, "probes.pressure", [{"name": "P1", "position": [0.5]}]),
+            "probes.pressure: 0.position: expected 2 coordinates (dim = 2), got 1",
+        ),
+        (
+            set_key(DAM, "probes.height", [{"name": "t", "x": 0.1}]),
+            "probes.height: gauge names must be distinct and not 't'",
+        ),
+        (set_key(CHANNEL, "body_force", None), "initial.type: needs body_force (type: decelerating_channel)"),
+        (set_key(set_key(CHANNEL, "body_force", None), "initial.type", "rest"), "relaxation: needs body_force"),
+        (
+            set_key(set_key(set_key(CHANNEL, "body_force", None), "initial.type", "rest"), "relaxation", None),
+            "probes.channel_decay: needs body_force",
+        ),
+        (
+            set_key(CHANNEL, "relaxation.interior", ["-X + 0.05", "X - 0.05"]),
+            "relaxation.interior: the buffers between it and the seam are 0.05 wide; expected at least one "
+            "kernel support",
+        ),
+        (set_key(CHANNEL, "body_force.sigma", -3), "body_force.sigma: expected a number > -2"),
+    ],
+)
 def test_check_rejects_what_run_would(tmp_path, text, fragment):
     """Preconditions of the probes and of the neighbour grid are checked when the case loads, with the line."""
     path = tmp_path / "case.yaml"
@@ -108,8 +125,9 @@ def test_check_rejects_what_run_would(tmp_path, text, fragment):
         case.load(path)
     assert fragment in str(info.value) and str(info.value).startswith(f"{path}:")
     assert str(info.value).split(":")[1].isdigit()  # FILE:LINE
-    res = subprocess.run([sys.executable, "-m", "taichi_sph", "check", str(path)], capture_output=True, text=True,
-                         cwd=ROOT, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph", "check", str(path)], capture_output=True, text=True, cwd=ROOT, timeout=120
+    )
     assert res.returncode == 1 and fragment in res.stderr and "Traceback" not in res.stderr
 
 
@@ -120,8 +138,9 @@ def test_a_binary_file_is_not_a_case(tmp_path):
         config.load(path)
 
 
-@pytest.mark.parametrize("model, sets", [("morris", ["viscosity.nu=1e-6"]), ("none", []),
-                                         ("monaghan_gingold", ["viscosity.mu=1e-3"])])
+@pytest.mark.parametrize(
+    "model, sets", [("morris", ["viscosity.nu=1e-6"]), ("none", []), ("monaghan_gingold", ["viscosity.mu=1e-3"])]
+)
 def test_the_viscous_model_switches_from_the_command_line(model, sets):
     # dam_break.yaml is artificial viscosity with alpha: the new model starts from its own keys, not alpha
     cfg = config.load(CASES / "dam_break.yaml", [f"viscosity.model={model}", *sets])
@@ -144,14 +163,25 @@ def test_error_names_the_line_of_the_key(tmp_path):
         config.load(path)
 
 
-@pytest.mark.parametrize("args, fragment", [
-    (["--set", "geometry.fluid.3.lo=[0, 0]"], "--set geometry.fluid.3.lo: 'geometry.fluid.3' needs an index below 1"),
-    (["--set", "time.end"], "--set time.end: expected KEY=VALUE"),
-    (["--set", "viscosity.alpha=-1"], "viscosity.alpha: expected a number >= 0, got -1.0"),
-])
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (
+            ["--set", "geometry.fluid.3.lo=[0, 0]"],
+            "--set geometry.fluid.3.lo: 'geometry.fluid.3' needs an index below 1",
+        ),
+        (["--set", "time.end"], "--set time.end: expected KEY=VALUE"),
+        (["--set", "viscosity.alpha=-1"], "viscosity.alpha: expected a number >= 0, got -1.0"),
+    ],
+)
 def test_cli_reports_bad_overrides_without_traceback(args, fragment):
-    res = subprocess.run([sys.executable, "-m", "taichi_sph", "check", str(CASES / "dam_break.yaml"), *args],
-                         capture_output=True, text=True, cwd=ROOT, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph", "check", str(CASES / "dam_break.yaml"), *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert res.returncode == 1
     assert fragment in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
@@ -159,8 +189,21 @@ def test_cli_reports_bad_overrides_without_traceback(args, fragment):
 
 def test_a_case_too_big_for_the_machine_stops_in_one_line_before_allocating(tmp_path):
     for command in (["check"], ["run", "--out", str(tmp_path / "run")]):
-        res = subprocess.run([sys.executable, "-m", "taichi_sph", *command, str(CASES / "dam_break.yaml"), "--set",
-                              "params.a_over_dx=1e6"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+        res = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "taichi_sph",
+                *command,
+                str(CASES / "dam_break.yaml"),
+                "--set",
+                "params.a_over_dx=1e6",
+            ],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            timeout=120,
+        )
         assert res.returncode == 1 and "Traceback" not in res.stderr
         assert len(res.stderr.strip().splitlines()) == 1
         assert "about 2e+12 particles" in res.stderr and "GiB available" in res.stderr
@@ -171,6 +214,11 @@ def test_a_case_too_big_for_the_machine_stops_in_one_line_before_allocating(tmp_
 def test_unwritable_run_folder_is_an_error_before_the_run(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder")  # a folder cannot be made below a file (even by root)
-    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out",
-                          str(blocker / "run")], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out", str(blocker / "run")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert res.returncode == 1 and "cannot write the run folder" in res.stderr and "Traceback" not in res.stderr

@@ -1,5 +1,6 @@
 """The decelerating-accelerating channel (issue 13): the kinematic viscous form, the body force field, the
 relaxation zones, and the seed's verification of the bulk term."""
+
 import math
 
 import numpy as np
@@ -44,6 +45,7 @@ def test_the_device_body_force_is_the_reference_flow(taichi_cpu):
     import taichi as ti
 
     from taichi_sph.body_force import ChannelForce
+
     flow = exact_flow(config.load(CHANNEL, ["params.sigma=4"]))
     device = ChannelForce(flow)
     rng = np.random.default_rng(3)

@@ -1,4 +1,5 @@
 """The command line: run writes a complete run folder and never overwrites one; check and list; clear errors."""
+
 import subprocess
 import sys
 
@@ -9,13 +10,22 @@ from taichi_sph.output import read_csv
 
 from conftest import CASES, ROOT
 
-QUICK = ["--set", "params.a_over_dx=10", "--set", "time.end=0.02", "--set", "output.frame_interval=0.01",
-         "--set", "output.snapshot_interval=0.01"]
+QUICK = [
+    "--set",
+    "params.a_over_dx=10",
+    "--set",
+    "time.end=0.02",
+    "--set",
+    "output.frame_interval=0.01",
+    "--set",
+    "output.snapshot_interval=0.01",
+]
 
 
 def cli(*args, cwd=ROOT):
-    return subprocess.run([sys.executable, "-m", "taichi_sph", *map(str, args)], capture_output=True, text=True,
-                          cwd=cwd, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "taichi_sph", *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300
+    )
 
 
 def test_run_writes_the_run_folder_and_never_overwrites(tmp_path):
@@ -23,8 +33,15 @@ def test_run_writes_the_run_folder_and_never_overwrites(tmp_path):
     first = cli("run", CASES / "dam_break.yaml", "--out", out, *QUICK)
     assert first.returncode == 0, first.stderr
     assert "particle-steps/s" in first.stdout and "Re = U L / nu" in first.stdout
-    for name in ("config.yaml", "diagnostics.csv", "front.csv", "metrics.json", "frames/frame_00000.png",
-                 "snapshots/snap_00000.npz", "snapshots/final.npz"):
+    for name in (
+        "config.yaml",
+        "diagnostics.csv",
+        "front.csv",
+        "metrics.json",
+        "frames/frame_00000.png",
+        "snapshots/snap_00000.npz",
+        "snapshots/final.npz",
+    ):
         assert (out / name).is_file(), name
     resolved = yaml.safe_load((out / "config.yaml").read_text())
     assert resolved["time"]["end"] == 0.02 and resolved["viscosity"]["model"] == "artificial"
@@ -67,6 +84,7 @@ def test_bad_input_is_one_clear_line(tmp_path):
 def test_the_eta_leaves_out_the_start_up():
     from taichi_sph.runner import _progress
     from taichi_sph.clock import Clock
+
     cfg = config.load(CASES / "dam_break.yaml")  # time.end = 0.5
     clock = Clock(t=0.2, reached=False, steps=200, dt=1e-3, dt_limit="cfl", dt0=1e-3)
     assert "ETA" not in _progress(clock, cfg, 7032, 30.0, 200, None, 30.0)  # no pace measured yet

@@ -1,4 +1,5 @@
 """Case loading: typed validation with key paths, did-you-mean, --set overrides, params expressions."""
+
 import pytest
 
 from taichi_sph import config
@@ -45,18 +46,21 @@ def test_unknown_key_suggests_spelling():
     assert "viscosity.alpah: unknown key (did you mean 'alpha'?)" in error_of(raw)
 
 
-@pytest.mark.parametrize("path, value, expected", [
-    (("time", "end"), "soon", "time.end: 'soon' is not a number"),
-    (("time", "end"), -1.0, "time.end: expected a positive number"),
-    (("dim",), 4, "dim: expected 2 or 3"),
-    (("kernel", "type"), "wendland", "kernel.type: expected one of"),
-    (("viscosity", "model"), "morriss", "unknown viscous model 'morriss'"),
-    (("viscosity", "alpha"), -0.1, "viscosity.alpha: expected a number >= 0"),
-    (("gravity",), [0.0, -9.81, 0.0], "gravity: expected 2 components"),
-    (("geometry", "fluid"), [], "geometry.fluid: the case has no fluid block"),
-    (("walls", "slip"), True, "walls.slip: expected one of 'no_slip', 'free_slip'"),
-    (("dx",), "a / b", "'b' is not a name in params"),
-])
+@pytest.mark.parametrize(
+    "path, value, expected",
+    [
+        (("time", "end"), "soon", "time.end: 'soon' is not a number"),
+        (("time", "end"), -1.0, "time.end: expected a positive number"),
+        (("dim",), 4, "dim: expected 2 or 3"),
+        (("kernel", "type"), "wendland", "kernel.type: expected one of"),
+        (("viscosity", "model"), "morriss", "unknown viscous model 'morriss'"),
+        (("viscosity", "alpha"), -0.1, "viscosity.alpha: expected a number >= 0"),
+        (("gravity",), [0.0, -9.81, 0.0], "gravity: expected 2 components"),
+        (("geometry", "fluid"), [], "geometry.fluid: the case has no fluid block"),
+        (("walls", "slip"), True, "walls.slip: expected one of 'no_slip', 'free_slip'"),
+        (("dx",), "a / b", "'b' is not a name in params"),
+    ],
+)
 def test_bad_values_name_the_key_path(path, value, expected):
     raw = raw_dam_break()
     node = raw
@@ -79,8 +83,10 @@ def test_set_needs_key_value():
 
 def test_the_docs_tables_are_generated_from_the_config_types_and_registries():
     import sys
+
     sys.path.insert(0, str(CASES.parent / "tools"))
     from config_reference import TABLES, with_tables
+
     for path in {where for where, _ in TABLES.values()}:
         text = (CASES.parent / path).read_text()
         assert text == with_tables(path, text), "run: python tools/config_reference.py --write"
@@ -96,4 +102,3 @@ def test_extends_merges_over_the_base_case():
     assert cfg.geometry.tank.hi == base.geometry.tank.hi and not cfg.geometry.tank.open_top  # merged key by key
     assert cfg.kernel == config.load(CASES / "dam_break.yaml").kernel  # inherited through two levels
     assert cfg.time.end == pytest.approx(8 / (9.81 / cfg.params["a"]) ** 0.5)  # t sqrt(g/a) = 8
-

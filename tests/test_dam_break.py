@@ -1,4 +1,5 @@
 """Dam break: the surge front against Martin & Moyce 1952, and a 3-D dam break that writes frames."""
+
 import json
 
 import numpy as np
@@ -41,18 +42,28 @@ def test_dam_break_3d_runs_and_writes_frames(tmp_path):
     assert diag["kinetic"][-1] == pytest.approx(released, rel=0.1)  # ... and its potential energy became motion
 
 
-@pytest.mark.parametrize("viscosity", [
-    "{model: artificial, alpha: 0.02}",
-    "{model: morris, nu: 1.0e-6}",
-    "{model: monaghan_gingold, nu: 1.0e-6}",
-    "{model: monaghan_gingold, nu: 1.0e-6, bulk: {kappa: 0.01}}",
-])
+@pytest.mark.parametrize(
+    "viscosity",
+    [
+        "{model: artificial, alpha: 0.02}",
+        "{model: morris, nu: 1.0e-6}",
+        "{model: monaghan_gingold, nu: 1.0e-6}",
+        "{model: monaghan_gingold, nu: 1.0e-6, bulk: {kappa: 0.01}}",
+    ],
+)
 def test_every_viscous_model_runs_the_dam_break_to_the_end(tmp_path, viscosity):
     # through the impact on the far wall and the run-up (t = 0.5 s, t sqrt(g/a) = 4.1), coarse a/dx = 20, in a
     # tank with 8a walls (the near-inviscid run-up jets reach 5.9a by t = 0.45 s and may tip over the 6a walls of
     # stress_dam_break_alpha.yaml, or into their top corner)
-    result = run_case("stress_dam_break_alpha", tmp_path, "params.a_over_dx=20", f"viscosity={viscosity}",
-                      "time.end=0.5", "output.frame_interval=null", "geometry.tank.hi=[4 * a, 8 * a]")
+    result = run_case(
+        "stress_dam_break_alpha",
+        tmp_path,
+        "params.a_over_dx=20",
+        f"viscosity={viscosity}",
+        "time.end=0.5",
+        "output.frame_interval=null",
+        "geometry.tank.hi=[4 * a, 8 * a]",
+    )
     assert result.metrics["status"] == "ok" and result.metrics["t_end"] == pytest.approx(0.5)
     diag = read_csv(result.folder / "diagnostics.csv")
     assert np.all(diag["dissipated"] >= 0)  # viscous forces only remove energy
@@ -67,8 +78,14 @@ def test_every_viscous_model_runs_the_dam_break_to_the_end(tmp_path, viscosity):
 def test_front_time_scale_takes_n_from_the_column(tmp_path):
     """T = n t sqrt(g / a), n^2 = height / a: a square column (n = 1) runs on t sqrt(g / a), and has no experiment
     to be scored against (the shipped ones are for n^2 = 2)."""
-    result = run_case("dam_break", tmp_path, "params.a_over_dx=10", "time.end=0.05", "output.frame_interval=null",
-                      "geometry.fluid.0.hi=[a, a]")
+    result = run_case(
+        "dam_break",
+        tmp_path,
+        "params.a_over_dx=10",
+        "time.end=0.05",
+        "output.frame_interval=null",
+        "geometry.fluid.0.hi=[a, a]",
+    )
     front = read_csv(result.folder / "front.csv")
     np.testing.assert_allclose(front["T"], front["t"] * np.sqrt(9.81 / 0.146), rtol=1e-9)
     assert result.metrics["front_n2"] == pytest.approx(1.0) and result.metrics["front_error_mean"] is None

@@ -2,6 +2,7 @@
 is checked by the loader, listed, and runs a wall case through the solver without another module changed. The toy
 is Molteni & Colagrossi 2009's pair written anew, so it must reproduce the built-in one bit for bit; a toy with
 another coefficient must not."""
+
 import types
 
 import numpy as np
@@ -18,6 +19,7 @@ from conftest import CASES
 @ti.data_oriented
 class ToyTerm(Term):
     """D_i = delta h c0 sum_j 2 (rho_j - rho_i) F(r_ij) V_j, times ``scale``."""
+
     scale = 1.0
 
     def __init__(self, delta, ctx, particles):
@@ -47,8 +49,11 @@ def toys(monkeypatch):
 
 def test_a_registered_term_is_checked_and_listed(toys):
     assert config.load(CASES / "dam_break.yaml", ["density_diffusion.type=toy"]).density_diffusion.type == "toy"
-    with pytest.raises(config.ConfigError, match=r"density_diffusion.type: expected one of 'none', 'molteni', "
-                                                 r"'antuono', 'toy', 'doubled', got 'tyo' \(did you mean 'toy'\?\)"):
+    with pytest.raises(
+        config.ConfigError,
+        match=r"density_diffusion.type: expected one of 'none', 'molteni', "
+        r"'antuono', 'toy', 'doubled', got 'tyo' \(did you mean 'toy'\?\)",
+    ):
         config.load(CASES / "dam_break.yaml", ["density_diffusion.type=tyo"])
     assert "| `toy` | a toy | this test |" in diffusion.table()
 

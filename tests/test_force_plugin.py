@@ -2,6 +2,7 @@
 checked by the loader, listed, and runs through the solver without another module changed. The toys are the
 built-in terms written anew (the symmetric pressure pair; gravity with its potential energy), so they must
 reproduce them bit for bit; a toy with another coefficient must not."""
+
 import types
 
 import numpy as np
@@ -18,6 +19,7 @@ from conftest import CASES
 @ti.data_oriented
 class ToyPressure(Term):
     """a_i = -scale sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij."""
+
     scale = 1.0
 
     def __init__(self, ctx):
@@ -49,6 +51,7 @@ class DoubledPressure(ToyPressure):
 @ti.data_oriented
 class ToyGravity(Term):
     """a_i = g, with E_pot = -sum_i m_i g . x_i."""
+
     has_potential = True
 
     def __init__(self, g, ctx):
@@ -72,8 +75,11 @@ def toys(monkeypatch):
 
 def test_a_registered_pressure_form_is_checked_and_listed(toys):
     assert config.load(CASES / "dam_break.yaml", ["pressure_gradient=toy"]).pressure_gradient == "toy"
-    with pytest.raises(config.ConfigError, match=r"pressure_gradient: expected one of 'symmetric', 'conjugate', "
-                                                 r"'toy', 'doubled', got 'tyo' \(did you mean 'toy'\?\)"):
+    with pytest.raises(
+        config.ConfigError,
+        match=r"pressure_gradient: expected one of 'symmetric', 'conjugate', "
+        r"'toy', 'doubled', got 'tyo' \(did you mean 'toy'\?\)",
+    ):
         config.load(CASES / "dam_break.yaml", ["pressure_gradient=tyo"])
     assert "| `toy` | a toy | this test |" in forces.pressure_table()
 
@@ -86,9 +92,10 @@ def steps(case, sets, n=30):
 
 
 def test_a_registered_pressure_form_runs_a_wall_case_as_the_built_in_one(toys):
-    (toy, _), (built_in, _), (doubled, _) = (steps("dam_break.yaml", ["params.a_over_dx=12",
-                                                                      f"pressure_gradient={form}"])
-                                             for form in ("toy", "symmetric", "doubled"))
+    (toy, _), (built_in, _), (doubled, _) = (
+        steps("dam_break.yaml", ["params.a_over_dx=12", f"pressure_gradient={form}"])
+        for form in ("toy", "symmetric", "doubled")
+    )
     for name in ("pos", "vel", "rho", "acc"):
         assert np.array_equal(toy[name], built_in[name]), name
     assert np.abs(doubled["acc"] - built_in["acc"]).max() > 1e-2 * np.abs(built_in["acc"]).max()

@@ -1,4 +1,5 @@
 """Frames rendered offscreen are valid, non-blank PNGs, through GGUI and through the ti.GUI fallback."""
+
 import json
 import os
 
@@ -12,8 +13,15 @@ from png import read_png
 @pytest.mark.parametrize("renderer", ["ggui", "gui"])
 def test_frames_are_valid_and_not_blank(tmp_path, renderer):
     try:
-        result = run_case("dam_break", tmp_path, "params.a_over_dx=10", "time.end=0.02", "output.frame_interval=0.01",
-                          f"output.renderer={renderer}", "output.image_size=[320, 240]")
+        result = run_case(
+            "dam_break",
+            tmp_path,
+            "params.a_over_dx=10",
+            "time.end=0.02",
+            "output.frame_interval=0.01",
+            f"output.renderer={renderer}",
+            "output.image_size=[320, 240]",
+        )
     except RuntimeError as err:
         if "Vulkan" in str(err) and not os.environ.get("CI"):  # CI installs Mesa's software Vulkan
             pytest.skip(f"no Vulkan driver here: {err}")
@@ -38,12 +46,18 @@ def test_frames_are_valid_and_not_blank(tmp_path, renderer):
 
 def test_frame_text_tells_the_time(tmp_path):
     """Two frames differ in the strip only where t is written (same field, same range)."""
-    result = run_case("dam_break", tmp_path, "params.a_over_dx=10", "time.end=0.02", "output.frame_interval=0.01",
-                      "output.renderer=gui", "output.image_size=[320, 240]")
+    result = run_case(
+        "dam_break",
+        tmp_path,
+        "params.a_over_dx=10",
+        "time.end=0.02",
+        "output.frame_interval=0.01",
+        "output.renderer=gui",
+        "output.image_size=[320, 240]",
+    )
     first, last = (read_png(p)[216:] for p in sorted((result.folder / "frames").glob("frame_*.png"))[::2])
     changed = np.any(first != last, axis=-1)
     assert changed[:, 240:].any() and not changed[:, :240].any()
-
 
 
 def test_a_frame_the_writer_cannot_save_raises_its_error(taichi_cpu, tmp_path):
@@ -52,6 +66,7 @@ def test_a_frame_the_writer_cannot_save_raises_its_error(taichi_cpu, tmp_path):
     import taichi as ti
 
     from taichi_sph.render import FrameRenderer
+
     pos, kind = ti.Vector.field(2, ti.f32, 4), ti.field(ti.i8, 4)
     pos.from_numpy(np.array([[0.2, 0.2], [0.4, 0.6], [0.6, 0.4], [0.8, 0.8]], np.float32))
     renderer = FrameRenderer(4, 2, [0.0, 0.0], [1.0, 1.0], 0.05, (64, 48), renderer="gui")

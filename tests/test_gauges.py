@@ -1,5 +1,6 @@
 """Pressure and height gauges: Shepard pressure at points (NaN where dry), the free surface above vertical lines,
 at the diagnostics rows or at a rate of their own, and the residual dam-break column against Martin & Moyce."""
+
 import numpy as np
 
 from taichi_sph.output import read_csv
@@ -12,12 +13,15 @@ H, G, RHO = 0.2, 9.81, 1000.0  # hydrostatic_tank.yaml
 
 def test_gauges_in_a_tank_at_rest_read_hydrostatics(tmp_path):
     # points in the fluid, half a dx off the side wall, on the floor's surface, and in air
-    gauges = ("probes.pressure=[{name: mid, position: [H, 0.5 * H]}, {name: deep, position: [H, 0.25 * H]}, "
-              "{name: wall, position: [0.5 * H / H_over_dx, 0.25 * H]}, {name: floor, position: [0.5 * H, 0.0]}, "
-              "{name: air, position: [H, 1.5 * H]}]")
+    gauges = (
+        "probes.pressure=[{name: mid, position: [H, 0.5 * H]}, {name: deep, position: [H, 0.25 * H]}, "
+        "{name: wall, position: [0.5 * H / H_over_dx, 0.25 * H]}, {name: floor, position: [0.5 * H, 0.0]}, "
+        "{name: air, position: [H, 1.5 * H]}]"
+    )
     lines = "probes.height=[{name: centre, x: H}, {name: side, x: 0.5 * H / H_over_dx}]"
-    result = run_case("hydrostatic_tank", tmp_path, "time.end=0.2", gauges, lines, "probes.pressure_interval=0.05",
-                      *QUIET)
+    result = run_case(
+        "hydrostatic_tank", tmp_path, "time.end=0.2", gauges, lines, "probes.pressure_interval=0.05", *QUIET
+    )
     p, h = read_csv(result.folder / "pressure.csv"), read_csv(result.folder / "height.csv")
     np.testing.assert_allclose(p["t"], [0.0, 0.05, 0.1, 0.15, 0.2], atol=1e-7)  # the run lands on the gauge times
     scale = RHO * G * H
@@ -36,8 +40,9 @@ def test_gauges_in_a_tank_at_rest_read_hydrostatics(tmp_path):
 
 
 def test_gauges_write_at_every_diagnostics_row_by_default(tmp_path):
-    result = run_case("hydrostatic_tank", tmp_path, "time.end=0.05", "probes.pressure=[{name: P, position: [H, 0.1]}]",
-                      *QUIET)
+    result = run_case(
+        "hydrostatic_tank", tmp_path, "time.end=0.05", "probes.pressure=[{name: P, position: [H, 0.1]}]", *QUIET
+    )
     rows = read_csv(result.folder / "diagnostics.csv")
     assert np.array_equal(read_csv(result.folder / "pressure.csv")["t"], rows["t"])
 
@@ -46,8 +51,15 @@ def test_residual_column_at_the_back_wall_follows_martin_moyce_with_free_slip_wa
     # a/dx = 25 to tau = t sqrt(g/a) = 1.8: 1.0 % mean error with free-slip walls; with the default no-slip walls
     # the artificial viscosity's boundary layer (nu = alpha h c0 / 8, ~700 x water) holds the water at the wall up:
     # 14 % at a/dx = 25, 21 % at 50
-    result = run_case("dam_break", tmp_path, "params.a_over_dx=25", "time.end=0.22", "walls.slip=free_slip",
-                      "probes.height=[{name: H0, x: 0.5 * a / a_over_dx, reference: martin_moyce}]", *QUIET)
+    result = run_case(
+        "dam_break",
+        tmp_path,
+        "params.a_over_dx=25",
+        "time.end=0.22",
+        "walls.slip=free_slip",
+        "probes.height=[{name: H0, x: 0.5 * a / a_over_dx, reference: martin_moyce}]",
+        *QUIET,
+    )
     assert result.metrics["H0_height_error_mean"] < 0.03, result.metrics
 
 
@@ -55,9 +67,17 @@ def test_gauges_resume_where_they_stopped(tmp_path):
     from taichi_sph import config
     from taichi_sph.runner import resume, run
     from conftest import CASES
-    cfg = config.load(CASES / "hydrostatic_tank.yaml", ["time.end=0.1", "probes.pressure_interval=0.02",
-                                                        "probes.pressure=[{name: P, position: [H, 0.1]}]",
-                                                        "probes.height=[{name: S, x: H}]", *QUIET])
+
+    cfg = config.load(
+        CASES / "hydrostatic_tank.yaml",
+        [
+            "time.end=0.1",
+            "probes.pressure_interval=0.02",
+            "probes.pressure=[{name: P, position: [H, 0.1]}]",
+            "probes.height=[{name: S, x: H}]",
+            *QUIET,
+        ],
+    )
     quiet = dict(echo=lambda *a: None)
     whole = run(cfg, tmp_path / "whole", **quiet)
     part = run(cfg, tmp_path / "part", max_steps=whole.metrics["steps"] // 2, **quiet)
@@ -75,10 +95,17 @@ def test_wall_impact_reaches_the_wall_with_the_experiment(tmp_path):
     at t sqrt(g/H) = 2.69 against 2.49; 2.52 at H/dx = 50), and then the wall carries the run-up's weight (P1's mean
     over 3 <= t sqrt(g/H) <= 5 is 0.50 rho g H, the experiment's 0.55)."""
     from taichi_sph.references import buchner
+
     result = run_case("dam_break_wall_impact", tmp_path, "params.H_over_dx=25", *QUIET)
     m = result.metrics
-    for key in ("P1_peak", "P1_mean_deviation_pysph", "P1_mean_deviation_trixi", "P1_mean_deviation_jaxsph",
-                "P2_rise_time", "P2_mean_deviation_trixi"):
+    for key in (
+        "P1_peak",
+        "P1_mean_deviation_pysph",
+        "P1_mean_deviation_trixi",
+        "P1_mean_deviation_jaxsph",
+        "P2_rise_time",
+        "P2_mean_deviation_trixi",
+    ):
         assert m[key] is not None, key
     assert abs(m["P1_rise_time"] - m["P1_rise_time_experiment"]) < 0.25, m
     d = read_csv(result.folder / "pressure.csv")

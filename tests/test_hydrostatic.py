@@ -1,4 +1,5 @@
 """Water at rest stays at rest: hydrostatic pressure, no spurious flow, no wall crossing (2 s of physical time)."""
+
 import math
 
 import numpy as np

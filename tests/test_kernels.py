@@ -40,8 +40,9 @@ def moment_errors(kind: str, dim: int, h_over_dx: float):
     r2 = np.where(r > 0, r**2, 1.0)
     fourth = np.einsum("ki,kj,kl,km,k->ijlm", x, x, x, x, f / r2) * vol
     d = np.eye(dim)
-    exact = (np.einsum("ij,lm->ijlm", d, d) + np.einsum("il,jm->ijlm", d, d) +
-             np.einsum("im,jl->ijlm", d, d)) / (dim + 2)
+    exact = (np.einsum("ij,lm->ijlm", d, d) + np.einsum("il,jm->ijlm", d, d) + np.einsum("im,jl->ijlm", d, d)) / (
+        dim + 2
+    )
     return abs(np.sum(w) * vol - 1.0), np.abs(second - d).max(), np.abs(fourth - exact).max()
 
 

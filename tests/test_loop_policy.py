@@ -3,6 +3,7 @@ right only where every term of the body vanishes beyond the kernel support and a
 step (the continuity pass, with each density term of the registry inside it) is run here through the branching
 scan too (``LoopPolicy.branchless = False``), on a wall case and on a periodic one: the rates must agree to
 round-off. A toy term that breaks the rule is caught."""
+
 import types
 
 import numpy as np

@@ -1,4 +1,5 @@
 """The cell-list search finds exactly the brute-force O(N^2) neighbour sets, 2-D and 3-D, with periodic axes."""
+
 import numpy as np
 import pytest
 import taichi as ti
@@ -51,8 +52,9 @@ class NeighborLister:
             self.count[i] = acc
 
 
-def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None, buffer_spacing=0.0, kinds=None,
-                        mode="plain"):
+def cell_list_neighbors(
+    x, lo, hi, periodic, support, skin=0.0, moved=None, buffer_spacing=0.0, kinds=None, mode="plain"
+):
     """Neighbour sets from the cell lists of x, searched at the positions ``moved`` (default x), through the
     lister's ``mode``; with ``kinds`` (0 fluid, 1 wall per particle) the grid lists the kinds apart, and each
     neighbour must have been seen by the body of its kind (plain: by the one body)."""
@@ -73,9 +75,9 @@ def cell_list_neighbors(x, lo, hi, periodic, support, skin=0.0, moved=None, buff
     count, ids, seen = lister.count.to_numpy(), lister.ids.to_numpy(), lister.seen.to_numpy()
     sets = [None] * n
     for new in range(n):
-        sets[order[new]] = {int(order[j]) for j in ids[new, :count[new]]}
+        sets[order[new]] = {int(order[j]) for j in ids[new, : count[new]]}
         if mode != "plain":
-            assert np.array_equal(seen[new, :count[new]], kinds[order[ids[new, :count[new]]]])
+            assert np.array_equal(seen[new, : count[new]], kinds[order[ids[new, : count[new]]]])
     return sets, order, grid
 
 
@@ -172,13 +174,15 @@ def test_buffered_traversal_finds_the_same_neighbours_and_flags_a_crowd(taichi_c
     lo, hi, support = np.zeros(2), np.array([1.0, 0.8]), 0.13
     x = lo + rng.random((900, 2)) * (hi - lo)  # ~40 neighbours each
     kinds = (rng.random(900) < 0.3).astype(int)
-    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support / 4, kinds=kinds,
-                                         mode="buffered")
+    found, _, grid = cell_list_neighbors(
+        x, lo, hi, periodic, support, buffer_spacing=support / 4, kinds=kinds, mode="buffered"
+    )
     assert grid.buffered and grid.capacity == 116
     assert found == brute_force(x, lo, hi, periodic, support)
     assert grid.crowded[None] == 0
-    found, _, grid = cell_list_neighbors(x, lo, hi, periodic, support, buffer_spacing=support, kinds=kinds,
-                                         mode="buffered")  # capacity 22
+    found, _, grid = cell_list_neighbors(
+        x, lo, hi, periodic, support, buffer_spacing=support, kinds=kinds, mode="buffered"
+    )  # capacity 22
     exact = brute_force(x, lo, hi, periodic, support)
     assert grid.capacity == 22 and grid.crowded[None] == max(len(s) for s in exact) > 22
     assert all(len(f) == min(len(s), 22) and f <= s for f, s in zip(found, exact))

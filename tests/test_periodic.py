@@ -1,4 +1,5 @@
 """Periodic box: Taylor-Green decay with the artificial viscosity's equivalent nu, momentum conserved."""
+
 import copy
 import math
 
@@ -17,9 +18,15 @@ from helpers import final_state, run_case
 def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
     # t <= 0.1: before particle disorder (no shifting yet) adds its own dissipation, which by t = 0.5 more than
     # doubles the decay rate at nx = 30
-    overrides = ["params.nx=30", "time.end=0.1", "output.frame_interval=null", "output.snapshot_interval=null",
-                 "output.diagnostics_every=5", "shifting.type=none",
-                 "viscosity={model: artificial, alpha: 8 * (U * L / Re) / (h_over_dx * L / nx * 10 * U)}"]
+    overrides = [
+        "params.nx=30",
+        "time.end=0.1",
+        "output.frame_interval=null",
+        "output.snapshot_interval=null",
+        "output.diagnostics_every=5",
+        "shifting.type=none",
+        "viscosity={model: artificial, alpha: 8 * (U * L / Re) / (h_over_dx * L / nx * 10 * U)}",
+    ]
     cfg = config.load(CASES / "taylor_green.yaml", overrides)
     result = run_case("taylor_green", tmp_path, *overrides)
     diag = read_csv(result.folder / "diagnostics.csv")
@@ -38,18 +45,27 @@ def test_scene_pays_only_for_its_features():
     cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=20"])
     _, solver = make_solver(cfg)
     assert solver.walls is None and solver.density_terms == ()
-    assert [type(term).__module__.rsplit(".", 1)[1] for term in solver.forces] == ["symmetric", "shifting",
-                                                                                 "viscous"]  # no gravity
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "density_diffusion.type=molteni",
-                                                 "walls.slip=free_slip"])
+    assert [type(term).__module__.rsplit(".", 1)[1] for term in solver.forces] == [
+        "symmetric",
+        "shifting",
+        "viscous",
+    ]  # no gravity
+    cfg = config.load(
+        CASES / "dam_break.yaml", ["params.a_over_dx=10", "density_diffusion.type=molteni", "walls.slip=free_slip"]
+    )
     _, solver = make_solver(cfg)
     (term,) = solver.density_terms
     assert term.carried == () and not hasattr(term, "grad_rho")  # no renormalised gradient for Molteni-Colagrossi
     assert solver.walls.v_dummy is not None  # the artificial viscosity sees a free-slip wall's dummy velocity
     for model in ("morris", "none"):  # terms that do not interact with free-slip walls: no dummy velocity
-        cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", "walls.slip=free_slip",
-                                                     f"viscosity={{model: {model}, nu: 1.0e-6}}" if model == "morris"
-                                                     else "viscosity.model=none"])
+        cfg = config.load(
+            CASES / "dam_break.yaml",
+            [
+                "params.a_over_dx=10",
+                "walls.slip=free_slip",
+                f"viscosity={{model: {model}, nu: 1.0e-6}}" if model == "morris" else "viscosity.model=none",
+            ],
+        )
         assert make_solver(cfg)[1].walls.v_dummy is None, model
 
 
@@ -59,8 +75,16 @@ def test_energy_budget_closes_at_the_integrator_order(tmp_path):
     # (measured 1.7e-4, 3.6e-5, 5.9e-6 at cfl 0.4, 0.2, 0.1; the symmetric form stalls at 5e-3 at every dt)
     closure = []
     for cfl in (0.4, 0.2):
-        m = run_case("taylor_green", tmp_path / f"cfl{cfl}", "params.nx=30", "time.end=0.5", "shifting.type=none",
-                     "pressure_gradient=conjugate", f"time.cfl={cfl}", "output.frame_interval=null").metrics
+        m = run_case(
+            "taylor_green",
+            tmp_path / f"cfl{cfl}",
+            "params.nx=30",
+            "time.end=0.5",
+            "shifting.type=none",
+            "pressure_gradient=conjugate",
+            f"time.cfl={cfl}",
+            "output.frame_interval=null",
+        ).metrics
         closure.append(m["energy_budget_closure"])
     assert closure[0] < 1e-3 and closure[1] < closure[0] / 3.0, closure
 
@@ -99,9 +123,17 @@ def test_time_integration_is_second_order():
     runs = []
     for k in range(3):
         dt = 2e-3 / 2**k
-        cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=20", "precision=f64", "shifting.type=none",
-                                                        "viscosity={model: none}", "pressure_gradient=conjugate",
-                                                        f"time.dt={dt}"])
+        cfg = config.load(
+            CASES / "taylor_green.yaml",
+            [
+                "params.nx=20",
+                "precision=f64",
+                "shifting.type=none",
+                "viscosity={model: none}",
+                "pressure_gradient=conjugate",
+                f"time.dt={dt}",
+            ],
+        )
         _, solver = make_solver(cfg)
         solver.stop_at(0.1)
         for _ in range(round(0.1 / dt)):
@@ -114,8 +146,13 @@ def test_time_integration_is_second_order():
         d = a["pos"][:, None, :] - b["pos"][None, :, :]
         d -= np.round(d / L) * L
         match = np.linalg.norm(d, axis=-1).argmin(axis=1)
-        return np.array([np.abs(d[np.arange(len(match)), match]).max(), np.abs(a["vel"] - b["vel"][match]).max(),
-                         np.abs(a["rho"] - b["rho"][match]).max()])
+        return np.array(
+            [
+                np.abs(d[np.arange(len(match)), match]).max(),
+                np.abs(a["vel"] - b["vel"][match]).max(),
+                np.abs(a["rho"] - b["rho"][match]).max(),
+            ]
+        )
 
     ratio = difference(runs[0], runs[1]) / difference(runs[1], runs[2])
     assert np.all((3.8 < ratio) & (ratio < 4.2)), ratio

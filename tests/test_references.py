@@ -1,5 +1,6 @@
 """Analytic references against their equations: the seed's decelerating-accelerating channel satisfies the
 momentum equation with its body force (residuals by central differences)."""
+
 import numpy as np
 import pytest
 

@@ -1,4 +1,5 @@
 """No data lost: an interrupted run resumes bit for bit; SIGINT stops after the current step with a snapshot."""
+
 import signal
 import subprocess
 import sys
@@ -44,8 +45,21 @@ def test_interrupted_and_resumed_run_matches_the_uninterrupted_one(tmp_path):
 
 def test_sigint_stops_with_a_snapshot_and_says_how_to_resume(tmp_path):
     out = tmp_path / "db"
-    cmd = [sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out", str(out),
-           "--set", "params.a_over_dx=12", "--set", "time.end=0.3", "--set", "output.progress_interval=0.1"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "taichi_sph",
+        "run",
+        str(CASES / "dam_break.yaml"),
+        "--out",
+        str(out),
+        "--set",
+        "params.a_over_dx=12",
+        "--set",
+        "time.end=0.3",
+        "--set",
+        "output.progress_interval=0.1",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
     for line in proc.stdout:  # wait until it is stepping
         if "particle-steps/s" in line:
@@ -59,8 +73,13 @@ def test_sigint_stops_with_a_snapshot_and_says_how_to_resume(tmp_path):
     assert 0 < float(snap["t"]) < 0.3
     assert read_csv(out / "diagnostics.csv")["t"].max() <= float(snap["t"]) * (1 + 1e-9)  # CSV: 10 digits
     end = float(snap["t"]) + 0.01  # a little further than the interrupted run got
-    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out), "--set", f"time.end={end}"],
-                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph", "run", "--resume", str(out), "--set", f"time.end={end}"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
     assert res.returncode == 0, res.stderr
     assert "resumed from interrupted.npz" in res.stdout
     final = np.load(out / "snapshots" / "final.npz")
@@ -73,8 +92,13 @@ def test_a_killed_run_resumes_from_its_newest_readable_snapshot(tmp_path):
     sets = ["params.a_over_dx=12", "time.end=0.3", "output.snapshot_interval=0.02", "output.vtk=false"]
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out", str(out)]
-    proc = subprocess.Popen(cmd + [a for s in sets for a in ("--set", s)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    proc = subprocess.Popen(
+        cmd + [a for s in sets for a in ("--set", s)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=ROOT,
+    )
     while not (out / "snapshots" / "snap_00004.npz").is_file():
         assert proc.poll() is None, proc.stderr.read()
         time.sleep(0.02)
@@ -83,8 +107,13 @@ def test_a_killed_run_resumes_from_its_newest_readable_snapshot(tmp_path):
     newest = sorted((out / "snapshots").glob("snap_*.npz"))[-1]
     newest.write_bytes(newest.read_bytes()[:1000])  # as a crash mid-write would have left it without the rename
     t_rows = read_csv(out / "diagnostics.csv")["t"]
-    res = subprocess.run([sys.executable, "-m", "taichi_sph", "run", "--resume", str(out)], capture_output=True,
-                         text=True, cwd=ROOT, timeout=300)
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph", "run", "--resume", str(out)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
     assert res.returncode == 0, res.stderr
     assert f"{newest} cannot be read" in res.stdout
     for name in ("diagnostics.csv", "front.csv"):
@@ -101,6 +130,7 @@ def test_a_killed_run_resumes_from_its_newest_readable_snapshot(tmp_path):
 
 def test_a_write_that_fails_midway_leaves_the_old_file(tmp_path):
     from taichi_sph import output
+
     path = tmp_path / "snapshots" / "snap_00000.npz"
     output.write_snapshot(path, {"t": np.float64(0.5)})
     with pytest.raises(RuntimeError):

@@ -1,4 +1,5 @@
 """The cheap validation cases to a pass/fail bound (coarse resolutions; tools/validate.py runs the bars)."""
+
 import pytest
 
 from helpers import run_case
@@ -6,11 +7,14 @@ from helpers import run_case
 QUIET = "output.frame_interval=null"
 
 
-@pytest.mark.parametrize("case, overrides, bound", [
-    # steady-state profile error / u_max; measured 1.2 % (Poiseuille) and 0.11 % (Couette) at ny = 20
-    ("poiseuille", ["params.ny=20", "params.nx=12"], 0.02),
-    ("couette", ["params.ny=20", "params.nx=12"], 0.01),
-])
+@pytest.mark.parametrize(
+    "case, overrides, bound",
+    [
+        # steady-state profile error / u_max; measured 1.2 % (Poiseuille) and 0.11 % (Couette) at ny = 20
+        ("poiseuille", ["params.ny=20", "params.nx=12"], 0.02),
+        ("couette", ["params.ny=20", "params.nx=12"], 0.01),
+    ],
+)
 def test_channel_start_up_against_the_series_solution(tmp_path, case, overrides, bound):
     m = run_case(case, tmp_path, *overrides, QUIET).metrics
     assert m["profile_error_final"] < bound, m
@@ -26,8 +30,9 @@ def test_taylor_green_with_and_without_shifting(tmp_path):
     # line up along the stagnation lines of the lattice-symmetric start (in f64, which keeps the symmetry, 10.7 %)
     shifted = run_case("taylor_green", tmp_path / "a", "params.nx=40", "time.end=1.0", QUIET).metrics
     assert shifted["l1_velocity_error"] < 0.02 and shifted["decay_rate_relative_error"] < 0.03, shifted
-    plain = run_case("taylor_green", tmp_path / "b", "params.nx=40", "time.end=1.0", "shifting.type=none",
-                     QUIET).metrics
+    plain = run_case(
+        "taylor_green", tmp_path / "b", "params.nx=40", "time.end=1.0", "shifting.type=none", QUIET
+    ).metrics
     # particle disorder without shifting: a decay rate and velocity error several times larger
     assert plain["l1_velocity_error"] > 3 * shifted["l1_velocity_error"], plain
 
@@ -38,8 +43,17 @@ def test_standing_wave_mg_decays_at_the_lighthill_rate_and_morris_at_half_of_it(
     assert mg["energy_decay_relative_error"] < 0.10, mg
     # Morris dissipates mu int |grad v|^2, half of the Newtonian 2 mu int |grad v|^2 of an irrotational wave: its
     # decay tends to 2 nu k^2 (measured 30 % below at H/dx = 20, 15 % at 30)
-    morris = {r: run_case("standing_wave", tmp_path / f"morris{r}", f"params.H_over_dx={r}", "viscosity.model=morris",
-                          "time.end=4.0", QUIET).metrics for r in (20, 30)}
+    morris = {
+        r: run_case(
+            "standing_wave",
+            tmp_path / f"morris{r}",
+            f"params.H_over_dx={r}",
+            "viscosity.model=morris",
+            "time.end=4.0",
+            QUIET,
+        ).metrics
+        for r in (20, 30)
+    }
     assert morris[30]["energy_decay_expected"] == pytest.approx(0.5 * mg["energy_decay_expected"])
     errors = [morris[r]["energy_decay_relative_error"] for r in (20, 30)]
     assert errors[1] < 0.6 * errors[0] and errors[1] < 0.2, morris
@@ -49,6 +63,7 @@ def test_unstable_time_step_is_stopped_not_reported(tmp_path):
     # Poiseuille at Re = 0.01 with 4x the viscous dt limit: the profile would be 9.5 % off with the energy budget
     # gaining 1e6 x the energy that moved; the energy-growth check stops the run instead (2x stays at 0.41 %)
     from taichi_sph.runner import SimulationError
+
     with pytest.raises(SimulationError, match="energy budget grew"):
         run_case("stress_poiseuille_re001", tmp_path, "time.viscous_factor=0.5", QUIET)
     assert (tmp_path / "stress_poiseuille_re001" / "snapshots" / "last_good.npz").is_file()
@@ -61,4 +76,5 @@ def test_mach_half_acoustic_box_is_stable_and_its_budget_closes(tmp_path):
     assert m["status"] == "ok" and m["t_end"] >= 2.0, m
     assert m["energy_budget_closure"] < 2e-3, m
     from taichi_sph.output import read_csv
+
     assert read_csv(result.folder / "diagnostics.csv")["max_density_deviation"].max() > 0.5  # strongly compressible

@@ -1,4 +1,5 @@
 """The interactive viewer for real: under a virtual display (Xvfb), keys sent with xdotool, a screenshot checked."""
+
 import os
 import shutil
 import subprocess
@@ -22,8 +23,12 @@ def display():
             pytest.fail(f"CI must install {missing} (see .ci/run)")
         pytest.skip(f"needs {missing}")
     read, write = os.pipe()  # Xvfb picks a free display and writes its number here (test workers run side by side)
-    server = subprocess.Popen(["Xvfb", "-displayfd", str(write), "-screen", "0", "1024x768x24"], pass_fds=(write,),
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write), "-screen", "0", "1024x768x24"],
+        pass_fds=(write,),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     os.close(write)
     with os.fdopen(read) as pipe:
         number = pipe.readline().strip()
@@ -38,9 +43,24 @@ def xdotool(disp, *args):
 
 def test_viewer_keys_and_screenshot(tmp_path, display):
     env = {**os.environ, "DISPLAY": display}
-    viewer = subprocess.Popen([sys.executable, "-m", "taichi_sph", "view", str(CASES / "dam_break.yaml"),
-                               "--set", "params.a_over_dx=15", "--shots", str(tmp_path)],
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env)
+    viewer = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "taichi_sph",
+            "view",
+            str(CASES / "dam_break.yaml"),
+            "--set",
+            "params.a_over_dx=15",
+            "--shots",
+            str(tmp_path),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=ROOT,
+        env=env,
+    )
     try:
         window = ""
         for _ in range(120):  # compile and open: wait for the window
@@ -48,8 +68,14 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
             if window or viewer.poll() is not None:
                 break
             time.sleep(0.5)
-        assert window, (f"the viewer exited with status {viewer.returncode}: stdout {viewer.stdout.read()[-2000:]!r}, "
-                        f"stderr {viewer.stderr.read()[-2000:]!r}") if viewer.poll() is not None else "no window"
+        assert window, (
+            (
+                f"the viewer exited with status {viewer.returncode}: stdout {viewer.stdout.read()[-2000:]!r}, "
+                f"stderr {viewer.stderr.read()[-2000:]!r}"
+            )
+            if viewer.poll() is not None
+            else "no window"
+        )
         xdotool(display, "windowfocus", window[0])
         time.sleep(1.5)  # let it run a little
         for key in ("c", "m", "space", "n"):
@@ -83,6 +109,7 @@ def test_a_model_switch_keeps_the_form_and_the_addons_of_the_case():
     from taichi_sph import config
     from taichi_sph.viewer import viscosity_at
     from conftest import CASES
+
     case = config.load(CASES / "decelerating_channel.yaml")  # MG + bulk, kinematic
     morris = viscosity_at(case, "morris", 0.02)
     assert morris.model == "morris" and morris.params.form == "kinematic" and morris.bulk is None

@@ -1,4 +1,5 @@
 """Viscous terms: continuum limits (2-D, 3-D), conservation, second law, stated viscosities."""
+
 import numpy as np
 import pytest
 
@@ -73,8 +74,7 @@ def test_dissipation_is_never_positive(name, seed):
 def test_bulk_second_law_bound_is_kappa_nonnegative(kappa, sign):
     # uniform expansion v = c x: the SPH dissipation is -kappa (div v)^2 |Omega| (see viscosity/bulk.py), so MG +
     # bulk obeys the second law for kappa >= 0 and violates it for kappa < 0; random fields at kappa = 0 too
-    cfg = periodic_case(2, 24, 2.0, {"model": "monaghan_gingold", "nu": 0.01, "bulk": {"kappa": kappa}},
-                        periodic=False)
+    cfg = periodic_case(2, 24, 2.0, {"model": "monaghan_gingold", "nu": 0.01, "bulk": {"kappa": kappa}}, periodic=False)
     x = build(cfg).pos
     _, _, _, power = viscous_acceleration(cfg, x, 0.1 * (x - 0.5))
     assert np.sign(power) == sign
@@ -97,16 +97,20 @@ def test_stated_viscosities():
 
 def effective_of(cfg):
     from taichi_sph.resolved import resolve
+
     return resolve(cfg).effective  # what the solver, the probes and the metrics read
 
 
-@pytest.mark.parametrize("viscosity, message", [
-    ("{model: none, bulk: {kappa: 1.0}}", "use it with model: monaghan_gingold"),
-    ("{model: morris, nu: 1.0e-6, mu: 1.0e-3}", "give exactly one of nu (m^2/s) or mu (Pa s)"),
-    ("{model: monaghan_gingold}", "give exactly one of nu"),
-    ("{model: monaghan_gingold, nu: 1.0e-6, bulk: {kappa: 1.0, lambda: 1.0}}", "exactly one of kappa"),
-    ("{model: morris, nu: -1.0}", "viscosity.nu: expected a number >= 0"),
-])
+@pytest.mark.parametrize(
+    "viscosity, message",
+    [
+        ("{model: none, bulk: {kappa: 1.0}}", "use it with model: monaghan_gingold"),
+        ("{model: morris, nu: 1.0e-6, mu: 1.0e-3}", "give exactly one of nu (m^2/s) or mu (Pa s)"),
+        ("{model: monaghan_gingold}", "give exactly one of nu"),
+        ("{model: monaghan_gingold, nu: 1.0e-6, bulk: {kappa: 1.0, lambda: 1.0}}", "exactly one of kappa"),
+        ("{model: morris, nu: -1.0}", "viscosity.nu: expected a number >= 0"),
+    ],
+)
 def test_viscosity_input_errors(viscosity, message):
     with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)").replace("^", r"\^")):
         config.load(CASES / "dam_break.yaml", [f"viscosity={viscosity}"])

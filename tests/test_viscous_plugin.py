@@ -1,6 +1,7 @@
 """A viscous term is a complete plugin: a term defined here, in the test alone, and registered by one line, runs
 through the whole product (case loading, the operator check, the solver with walls) without another module
 changed. The toy is Morris et al. 1997's pair written anew, so it must reproduce Morris bit for bit."""
+
 import types
 from dataclasses import dataclass
 from typing import Annotated as A
@@ -42,9 +43,14 @@ class ToyTerm(Term):
 
 
 TOY = types.SimpleNamespace(
-    Params=ToyParams, check=toy_check, effective=lambda params, ctx: Effective.from_nu(params.nu, -1.0, ctx),
-    at_nu=lambda nu, ctx: ToyParams(nu=nu), SAMPLE={"nu": 0.01}, ROW=Row("`nu`", "a toy", "-mu", "linear momentum"),
-    Model=ToyTerm)
+    Params=ToyParams,
+    check=toy_check,
+    effective=lambda params, ctx: Effective.from_nu(params.nu, -1.0, ctx),
+    at_nu=lambda nu, ctx: ToyParams(nu=nu),
+    SAMPLE={"nu": 0.01},
+    ROW=Row("`nu`", "a toy", "-mu", "linear momentum"),
+    Model=ToyTerm,
+)
 
 
 @pytest.fixture
@@ -67,8 +73,14 @@ def test_a_registered_term_reaches_its_continuum_limit(toy):
 
 def test_a_registered_term_runs_a_case_with_no_slip_walls_as_the_built_in_one(toy, tmp_path):
     sets = ["time.end=0.02", "output.frame_interval=null", "output.snapshot_interval=null"]
-    runs = {model: run(config.load(CASES / "poiseuille.yaml", sets + [f"viscosity={{model: {model}, nu: 1.0e-6}}"]),
-                       tmp_path / model, echo=lambda *a: None) for model in ("toy", "morris")}
+    runs = {
+        model: run(
+            config.load(CASES / "poiseuille.yaml", sets + [f"viscosity={{model: {model}, nu: 1.0e-6}}"]),
+            tmp_path / model,
+            echo=lambda *a: None,
+        )
+        for model in ("toy", "morris")
+    }
     toy_state, morris_state = (np.load(r.folder / "snapshots" / "final.npz") for r in runs.values())
     assert runs["toy"].metrics["steps"] == runs["morris"].metrics["steps"] > 0
     for name in ("pos", "vel", "rho"):

@@ -1,5 +1,6 @@
 """Walls hold the fluid: a particle inside wall material stops the run; the short-range wall repulsion keeps a
 free-surface flow off the walls and its energy in the budget."""
+
 import numpy as np
 import pytest
 
@@ -36,19 +37,24 @@ def test_depth_inside_wall_material():
         found = solver.crossing.crossed()
         return None if found is None else found[1] / dx
 
-    assert crossed_at([0.5 * dx, 0.5 * H]) is None                      # fluid side of the left wall
-    assert crossed_at([-0.4 * dx, 0.5 * H]) is None                     # within the tolerance (0.5 dx)
-    assert crossed_at([-1.2 * dx, 0.5 * H]) == pytest.approx(1.2, abs=1e-4)   # in the left wall
+    assert crossed_at([0.5 * dx, 0.5 * H]) is None  # fluid side of the left wall
+    assert crossed_at([-0.4 * dx, 0.5 * H]) is None  # within the tolerance (0.5 dx)
+    assert crossed_at([-1.2 * dx, 0.5 * H]) == pytest.approx(1.2, abs=1e-4)  # in the left wall
     assert crossed_at([2 * H + 2 * dx, 0.5 * H]) == pytest.approx(2.0, abs=1e-4)  # mid right wall
-    assert crossed_at([2 * H + pad - 0.3 * dx, 0.5 * H]) is None        # running down its outer face
-    assert crossed_at([2 * H + 2 * dx, H + 0.2 * dx]) is None           # over the top of the open tank
+    assert crossed_at([2 * H + pad - 0.3 * dx, 0.5 * H]) is None  # running down its outer face
+    assert crossed_at([2 * H + 2 * dx, H + 0.2 * dx]) is None  # over the top of the open tank
     assert crossed_at([2 * H + 2 * dx, H - 0.8 * dx]) == pytest.approx(0.8, abs=1e-4)  # landed on its top
 
 
 @pytest.mark.parametrize("repulsion", [0.0, 0.05])
 def test_dam_break_stays_out_of_the_walls_only_with_the_repulsion(tmp_path, repulsion):
-    args = ["params.a_over_dx=12", "time.end=1.0", f"walls.repulsion={repulsion}",
-            "output.frame_interval=null", "output.snapshot_interval=null"]
+    args = [
+        "params.a_over_dx=12",
+        "time.end=1.0",
+        f"walls.repulsion={repulsion}",
+        "output.frame_interval=null",
+        "output.snapshot_interval=null",
+    ]
     if repulsion:  # t sqrt(g / a) = 8.2: impact, run-up, back-wave and re-entry
         result = run_case("dam_break", tmp_path, *args)
         assert result.metrics["status"] == "ok" and result.metrics["t_end"] >= 1.0
@@ -79,8 +85,10 @@ def test_coincident_particles_give_finite_forces(case, partner):
     assert np.isfinite(solver.p.acc.to_numpy()).all()
 
 
-@pytest.mark.parametrize("name, value, precision", [("vel", np.nan, "f32"), ("pos", np.inf, "f32"),
-                                                     ("rho", -np.inf, "f32"), ("vel", np.nan, "f64")])
+@pytest.mark.parametrize(
+    "name, value, precision",
+    [("vel", np.nan, "f32"), ("pos", np.inf, "f32"), ("rho", -np.inf, "f32"), ("vel", np.nan, "f64")],
+)
 def test_non_finite_state_is_found_on_the_device(name, value, precision):
     # the check reads the exponent bits in the diagnostics kernel (fast-math code may assume NaN away)
     cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", f"precision={precision}"])
@@ -122,10 +130,13 @@ def test_a_moving_wall_does_work_and_the_fluid_dissipates_it(tmp_path):
     assert np.all(np.diff(d["dissipated"]) >= 0)
 
 
-@pytest.mark.parametrize("case, points, normals", [
-    ("hydrostatic_tank", [[-0.5, 0.5], [0.5, -0.5], [-0.5, -0.5]], [[1, 0], [0, 1], [0.7071068, 0.7071068]]),
-    ("poiseuille", [[0.5, -0.5], [0.5, 1.5]], [[0, 1], [0, -1]]),  # plates: their faces beside the fluid
-])
+@pytest.mark.parametrize(
+    "case, points, normals",
+    [
+        ("hydrostatic_tank", [[-0.5, 0.5], [0.5, -0.5], [-0.5, -0.5]], [[1, 0], [0, 1], [0.7071068, 0.7071068]]),
+        ("poiseuille", [[0.5, -0.5], [0.5, 1.5]], [[0, 1], [0, -1]]),  # plates: their faces beside the fluid
+    ],
+)
 def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, points, normals):
     """The normal a free-slip wall mirrors the velocity about: a tank's shell to its inside (diagonal in a
     corner), a plate out of its wet face. Points in units of the fluid's extent beyond its box."""
@@ -133,6 +144,7 @@ def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, 
 
     from taichi_sph.resolved import resolve
     from taichi_sph.walls import WallNormals
+
     cfg = config.load(CASES / f"{case}.yaml")
     phys = resolve(cfg)
     lo, hi = np.min([b.lo for b in cfg.geometry.fluid], axis=0), np.max([b.hi for b in cfg.geometry.fluid], axis=0)

@@ -16,6 +16,7 @@ floor without that split); the start-up (scene, fields, JIT compile or offline-c
 ``--against REV`` builds the git revision REV in a temporary worktree and runs each case of ``--runs`` to its end
 with both (``taichi-sph run``, alternating, each on a warm offline cache), printing both walls and their ratio.
 """
+
 import argparse
 import json
 import math
@@ -81,8 +82,9 @@ class BareLoop:
         self.grid, self.pos = solver.grid, solver.p.pos
         if together:
             g = solver.grid
-            self.grid = CellGrid(g.n, g.dim, solver.domain[0], solver.domain[1], g.periodic, g.support,
-                                 SKIN * solver.h, 0.0, g.real)
+            self.grid = CellGrid(
+                g.n, g.dim, solver.domain[0], solver.domain[1], g.periodic, g.support, SKIN * solver.h, 0.0, g.real
+            )
             self.pos = ti.Vector.field(g.dim, solver.p.dtype, g.n)
             self._sort()
 
@@ -134,7 +136,8 @@ class HostTraffic:
         kernel, fields = sys.modules["taichi.lang.kernel_impl"].Kernel, sys.modules["taichi.lang.field"]
         matrix = sys.modules["taichi.lang.matrix"].MatrixField
         self.patched = [(kernel, "__call__", "launches")] + [
-            (cls, name, "reads") for cls in (fields.ScalarField, matrix) for name in ("to_numpy", "__getitem__")]
+            (cls, name, "reads") for cls in (fields.ScalarField, matrix) for name in ("to_numpy", "__getitem__")
+        ]
         self.sync = ti.sync
 
     def __enter__(self):
@@ -157,6 +160,7 @@ class HostTraffic:
                 return call(*args, **kwargs)
             finally:
                 self.depth -= 1
+
         return counted
 
     def __exit__(self, *exc):
@@ -213,31 +217,48 @@ def bench(name: str, args):
     passes = 2  # the density pass at the midpoint and the force pass (the Antuono gradient rides along the latter)
     out = output_cost(cfg, scene, solver)
     per_sim_s = 1.0 / solver.clock().dt
-    share = (out["frame_s"] / cfg.output.frame_interval if cfg.output.frame_interval else 0) + \
-        (out["snapshot_s"] / cfg.output.snapshot_interval if cfg.output.snapshot_interval else 0)
+    share = (out["frame_s"] / cfg.output.frame_interval if cfg.output.frame_interval else 0) + (
+        out["snapshot_s"] / cfg.output.snapshot_interval if cfg.output.snapshot_interval else 0
+    )
     fields = field_bytes(solver)
     print(f"\n== {name}: {case} {' '.join(overrides)}, {n} particles ({scene.n_fluid} fluid), arch {args.arch}")
     print(f"start-up (scene, fields, JIT compile or cache load, 3 steps): {startup:.2f} s")
-    print(f"kernel launches a step: {traffic.counts['launches'] / args.steps:g}; host reads a step outside "
-          f"diagnostics rows: {traffic.counts['reads'] / args.steps:g}")
-    print(f"full step: {1e3 * step_s:.2f} ms -> {n / step_s:.3g} particle-steps/s (median of {args.repeats} x "
-          f"{args.steps} steps; fastest repeat {1e3 * step_min:.2f} ms -> {n / step_min:.3g})")
-    print(f"pairs inside the support: {pairs / n:.1f} per particle; {passes} neighbour passes a step -> "
-          f"{passes * pairs / step_s:.3g} pair interactions/s")
-    print(f"bare pair loop (sum W over the same lists): {1e3 * bare_s:.2f} ms -> {pairs / bare_s:.3g} pairs/s; "
-          f"full step = {ratio:.2f} x bare loop (median of the repeats' ratios; of the fastest of each: "
-          f"{step_min / min(bare_all):.2f} x)")
+    print(
+        f"kernel launches a step: {traffic.counts['launches'] / args.steps:g}; host reads a step outside "
+        f"diagnostics rows: {traffic.counts['reads'] / args.steps:g}"
+    )
+    print(
+        f"full step: {1e3 * step_s:.2f} ms -> {n / step_s:.3g} particle-steps/s (median of {args.repeats} x "
+        f"{args.steps} steps; fastest repeat {1e3 * step_min:.2f} ms -> {n / step_min:.3g})"
+    )
+    print(
+        f"pairs inside the support: {pairs / n:.1f} per particle; {passes} neighbour passes a step -> "
+        f"{passes * pairs / step_s:.3g} pair interactions/s"
+    )
+    print(
+        f"bare pair loop (sum W over the same lists): {1e3 * bare_s:.2f} ms -> {pairs / bare_s:.3g} pairs/s; "
+        f"full step = {ratio:.2f} x bare loop (median of the repeats' ratios; of the fastest of each: "
+        f"{step_min / min(bare_all):.2f} x)"
+    )
     if together:
-        print(f"bare pair loop on lists of both kinds together (one range a row of cells): "
-              f"{1e3 * statistics.median(together_all):.2f} ms; full step = "
-              f"{statistics.median(s / b for s, b in zip(step_all, together_all)):.2f} x that loop")
+        print(
+            f"bare pair loop on lists of both kinds together (one range a row of cells): "
+            f"{1e3 * statistics.median(together_all):.2f} ms; full step = "
+            f"{statistics.median(s / b for s, b in zip(step_all, together_all)):.2f} x that loop"
+        )
     busy = sum(split.values())
-    print("split of a step: " + ", ".join(f"{k} {100 * v / busy:.0f} %" for k, v in
-                                        sorted(split.items(), key=lambda kv: -kv[1])))
-    print(f"output: frame {1e3 * out['frame_s']:.1f} ms, snapshot {1e3 * out['snapshot_s']:.1f} ms; at the case's "
-          f"rates {100 * share / (step_s * per_sim_s + share):.1f} % of wall time")
-    print(f"memory: Taichi fields {fields / 1e6:.1f} MB = {fields / n:.0f} bytes/particle; process peak RSS "
-          f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3:.0f} MB")
+    print(
+        "split of a step: "
+        + ", ".join(f"{k} {100 * v / busy:.0f} %" for k, v in sorted(split.items(), key=lambda kv: -kv[1]))
+    )
+    print(
+        f"output: frame {1e3 * out['frame_s']:.1f} ms, snapshot {1e3 * out['snapshot_s']:.1f} ms; at the case's "
+        f"rates {100 * share / (step_s * per_sim_s + share):.1f} % of wall time"
+    )
+    print(
+        f"memory: Taichi fields {fields / 1e6:.1f} MB = {fields / n:.0f} bytes/particle; process peak RSS "
+        f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3:.0f} MB"
+    )
 
 
 def output_cost(cfg, scene, solver) -> dict:
@@ -247,8 +268,9 @@ def output_cost(cfg, scene, solver) -> dict:
         def frame():
             state = solver.arrays()
             values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
-            renderer.render(solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png", cfg.output.color_by,
-                            unit, 0.0)
+            renderer.render(
+                solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png", cfg.output.color_by, unit, 0.0
+            )
             renderer.flush()  # the whole cost of a frame, though a run overlaps the writing with its steps
 
         def snapshot():
@@ -265,8 +287,9 @@ def whole_runs(rev: str, cases, rounds: int) -> None:
     """Each case to its end with this tree and with revision rev (a temporary worktree), alternating."""
     with tempfile.TemporaryDirectory() as tmp:
         old = Path(tmp) / "old"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old), rev], check=True,
-                       capture_output=True)
+        subprocess.run(
+            ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old), rev], check=True, capture_output=True
+        )
         try:
             trees = {"this tree": ROOT, rev: old}
             walls = {(case, tree): [] for case in cases for tree in trees}
@@ -275,8 +298,20 @@ def whole_runs(rev: str, cases, rounds: int) -> None:
                     for tree, root in trees.items():
                         out = Path(tmp) / f"{case}_{k}_{len(walls[case, tree])}"
                         start = time.perf_counter()
-                        subprocess.run([sys.executable, "-m", "taichi_sph", "run", str(ROOT / "cases" / f"{case}.yaml"),
-                                        "--out", str(out)], cwd=root, check=True, capture_output=True)
+                        subprocess.run(
+                            [
+                                sys.executable,
+                                "-m",
+                                "taichi_sph",
+                                "run",
+                                str(ROOT / "cases" / f"{case}.yaml"),
+                                "--out",
+                                str(out),
+                            ],
+                            cwd=root,
+                            check=True,
+                            capture_output=True,
+                        )
                         total = time.perf_counter() - start
                         if k > 0:
                             steps = json.loads((out / "metrics.json").read_text())["steps"]
@@ -285,8 +320,10 @@ def whole_runs(rev: str, cases, rounds: int) -> None:
             for case in cases:
                 new, ref = (statistics.median(w for w, _ in walls[case, t]) for t in trees)
                 steps = {t: walls[case, t][0][1] for t in trees}
-                print(f"{case}: this tree {new:.1f} s ({steps['this tree']} steps), {rev} {ref:.1f} s "
-                      f"({steps[rev]} steps): {ref / new:.2f} x faster")
+                print(
+                    f"{case}: this tree {new:.1f} s ({steps['this tree']} steps), {rev} {ref:.1f} s "
+                    f"({steps[rev]} steps): {ref / new:.2f} x faster"
+                )
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], capture_output=True)
 
@@ -312,8 +349,12 @@ def machine() -> str:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="*", default=["dam2d_3700", "tg2d_2500", "dam2d_1e4", "dam2d_1e5", "tg2d_1e5"],
-                    choices=list(CASES))
+    ap.add_argument(
+        "--cases",
+        nargs="*",
+        default=["dam2d_3700", "tg2d_2500", "dam2d_1e4", "dam2d_1e5", "tg2d_1e5"],
+        choices=list(CASES),
+    )
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--arch", choices=list(ARCHS), default="cpu")

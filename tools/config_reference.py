@@ -5,6 +5,7 @@ the viscous terms (taichi_sph/viscosity/) in README.md; the pressure-gradient fo
     python tools/config_reference.py           # print the tables
     python tools/config_reference.py --write   # replace them in the files
 """
+
 import sys
 from pathlib import Path
 
@@ -15,9 +16,12 @@ from taichi_sph import diffusion, forces  # noqa: E402
 from taichi_sph.config import reference_markdown  # noqa: E402
 from taichi_sph.viscosity import model_table  # noqa: E402
 
-TABLES = {"case-keys": ("docs/guide.md", reference_markdown), "viscous-terms": ("README.md", model_table),
-          "pressure-forms": ("docs/method.md", forces.pressure_table),
-          "diffusion-terms": ("docs/method.md", diffusion.table)}  # name: (file, table)
+TABLES = {
+    "case-keys": ("docs/guide.md", reference_markdown),
+    "viscous-terms": ("README.md", model_table),
+    "pressure-forms": ("docs/method.md", forces.pressure_table),
+    "diffusion-terms": ("docs/method.md", diffusion.table),
+}  # name: (file, table)
 
 
 def markers(name: str):

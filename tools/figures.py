@@ -1,4 +1,5 @@
 """What the run plots share: saving a figure into a run folder, and the command line over run folders."""
+
 import sys
 from pathlib import Path
 

@@ -3,6 +3,7 @@ against Martin & Moyce's residual column (``reference: martin_moyce``): RUN_DIR/
 
     python tools/plot_front.py RUN_DIR [RUN_DIR ...]      (needs matplotlib: pip install -e ".[plots]")
 """
+
 import json
 import sys
 from pathlib import Path
@@ -19,8 +20,12 @@ import numpy as np  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
 from taichi_sph import config  # noqa: E402
 from taichi_sph.resolved import fluid_span  # noqa: E402
-from taichi_sph.references import (KOSHIZUKA_OKA_FRONT, MARTIN_MOYCE_FRONT, MARTIN_MOYCE_HEIGHT,  # noqa: E402
-                                   front_reference)
+from taichi_sph.references import (  # noqa: E402
+    KOSHIZUKA_OKA_FRONT,
+    MARTIN_MOYCE_FRONT,
+    MARTIN_MOYCE_HEIGHT,
+    front_reference,
+)
 
 
 def plot(run: Path) -> Path:
@@ -29,10 +34,17 @@ def plot(run: Path) -> Path:
     scored = [k.removesuffix("_height_error_mean") for k in metrics if k.endswith("_height_error_mean")]
     fig, axes = plt.subplots(1, 1 + bool(scored), figsize=(6 * (1 + bool(scored)), 4.5), squeeze=False)
     ax = axes[0, 0]
-    ax.plot(front["T"], front["Z"], "-", color="C0",
-            label=f"taichi-sph, {metrics['viscous_model']}, dx = {metrics['dx']:.3g} m")
-    for path, marker, label in ((MARTIN_MOYCE_FRONT, "o", "Martin & Moyce 1952"),
-                                (KOSHIZUKA_OKA_FRONT, "s", "Koshizuka & Oka 1996")):
+    ax.plot(
+        front["T"],
+        front["Z"],
+        "-",
+        color="C0",
+        label=f"taichi-sph, {metrics['viscous_model']}, dx = {metrics['dx']:.3g} m",
+    )
+    for path, marker, label in (
+        (MARTIN_MOYCE_FRONT, "o", "Martin & Moyce 1952"),
+        (KOSHIZUKA_OKA_FRONT, "s", "Koshizuka & Oka 1996"),
+    ):
         T, Z = front_reference(path)
         ax.plot(T, Z, marker, mfc="none", color="k" if marker == "o" else "C3", label=label)
     ax.set_xlabel(r"$T = n\,t\,\sqrt{g/a}$ ($= t\,\sqrt{2g/a}$ for $n^2 = 2$)")
@@ -56,8 +68,12 @@ def residual_column(ax, run: Path, gauges, metrics) -> None:
     column = top - bottom
     height = read_csv(run / "height.csv")
     for name in gauges:
-        ax.plot(height["t"] * np.sqrt(g / a), (height[name] - bottom) / column, "-",
-                label=f"taichi-sph {name}: mean error {100 * metrics[f'{name}_height_error_mean']:.1f} %")
+        ax.plot(
+            height["t"] * np.sqrt(g / a),
+            (height[name] - bottom) / column,
+            "-",
+            label=f"taichi-sph {name}: mean error {100 * metrics[f'{name}_height_error_mean']:.1f} %",
+        )
     table = read_csv(MARTIN_MOYCE_HEIGHT)
     ax.plot(table["tau"], table["H"], "o", mfc="none", color="k", label="Martin & Moyce 1952")
     ax.set_xlabel(r"$t\,\sqrt{g/a}$")

@@ -3,6 +3,7 @@ p / (rho0 g H) against t sqrt(g / H) with every digitization of the sensor.
 
     python tools/plot_pressure.py RUN_DIR [RUN_DIR ...]      (needs matplotlib: pip install -e ".[plots]")
 """
+
 import json
 import sys
 from pathlib import Path
@@ -31,14 +32,27 @@ def plot(run: Path) -> Path:
     data = read_csv(run / "pressure.csv")
     fig, axes = plt.subplots(len(gauges), 1, figsize=(7, 3.2 * len(gauges)), squeeze=False)
     for ax, gauge in zip(axes[:, 0], gauges):
-        ax.plot(data["t"] * np.sqrt(g / H), data[gauge.name] / (cfg.fluid.rho0 * g * H), "-", color="C0", lw=1,
-                label=f"taichi-sph {gauge.name}, H/dx = {H / cfg.dx:.3g}")
+        ax.plot(
+            data["t"] * np.sqrt(g / H),
+            data[gauge.name] / (cfg.fluid.rho0 * g * H),
+            "-",
+            color="C0",
+            lw=1,
+            label=f"taichi-sph {gauge.name}, H/dx = {H / cfg.dx:.3g}",
+        )
         for k, source in enumerate(BUCHNER[gauge.reference]):
             tau, p = buchner(gauge.reference, source)
             deviation = metrics.get(f"{gauge.name}_mean_deviation_{source}")
-            ax.plot(tau, p, "o", ms=3, mfc="none", color=f"C{k + 1}",
-                    label=f"Buchner 2002 ({source} digitization)" +
-                          (f": mean |dp| {deviation:.3f}" if deviation is not None else ""))
+            ax.plot(
+                tau,
+                p,
+                "o",
+                ms=3,
+                mfc="none",
+                color=f"C{k + 1}",
+                label=f"Buchner 2002 ({source} digitization)"
+                + (f": mean |dp| {deviation:.3f}" if deviation is not None else ""),
+            )
         ax.axvspan(*IMPACT_WINDOW, color="0.9", zorder=0)
         ax.set_xlabel(r"$t\,\sqrt{g/H}$")
         ax.set_ylabel(r"$p / (\rho g H)$")

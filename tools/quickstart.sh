@@ -27,7 +27,8 @@ fi
 
 case "$what" in
   run) exec .venv/bin/taichi-sph run cases/dam_break.yaml "$@" ;;
-  test) .venv/bin/ruff check -q . && exec .venv/bin/python -m pytest -q -n auto --maxprocesses 4 "$@" ;;  # lint, then
-    # the tests, one worker a core (pytest-xdist)
+  test) .venv/bin/ruff check -q . && .venv/bin/ruff format --check -q . &&
+    exec .venv/bin/python -m pytest -q -n auto --maxprocesses 4 "$@" ;;  # lint and format, then the tests, one
+    # worker a core (pytest-xdist)
   *) echo "usage: bash tools/quickstart.sh run|test [args]" >&2; exit 2 ;;
 esac

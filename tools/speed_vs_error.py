@@ -8,6 +8,7 @@ Defaults: Taylor-Green (L1 velocity error at t = 2, shifting on) over nx = 20, 3
 (energy-decay rate error) over H/dx = 20, 30, 40, each for Morris, Monaghan-Gingold and the artificial viscosity
 with the same nu (alpha = 2 (n + 2) nu / (h c0)); Poiseuille (steady profile error) on request.
 """
+
 import argparse
 import csv
 import sys
@@ -44,18 +45,34 @@ def sweep(case: str, models, resolutions, out: Path):
     for model in models:
         for res in resolutions or default:
             base = config.load(ROOT / "cases" / f"{case}.yaml", [f"params.{param}={res}"])
-            visc = viscosity(model, nu, base.dim).replace("HDX", f"{base.kernel.h_over_dx}").replace(
-                "DX", f"{base.dx}").replace("C0", f"{base.fluid.c0}")
-            cfg = config.load(ROOT / "cases" / f"{case}.yaml",
-                              [f"params.{param}={res}", visc, "output.frame_interval=null"] + extra)
+            visc = (
+                viscosity(model, nu, base.dim)
+                .replace("HDX", f"{base.kernel.h_over_dx}")
+                .replace("DX", f"{base.dx}")
+                .replace("C0", f"{base.fluid.c0}")
+            )
+            cfg = config.load(
+                ROOT / "cases" / f"{case}.yaml", [f"params.{param}={res}", visc, "output.frame_interval=null"] + extra
+            )
             result = run(cfg, out / "runs" / f"{case}_{model}_{res}", overwrite=True, echo=lambda *a: None)
             m = result.metrics
-            row = {"case": case, "model": model, "resolution": res, "particles": m["particles"],
-                   "steps": m["steps"], "wall_s": m["wall_s"], "particle_steps_per_s": m["particle_steps_per_s"],
-                   "error": m.get(metric), "metric": metric}
+            row = {
+                "case": case,
+                "model": model,
+                "resolution": res,
+                "particles": m["particles"],
+                "steps": m["steps"],
+                "wall_s": m["wall_s"],
+                "particle_steps_per_s": m["particle_steps_per_s"],
+                "error": m.get(metric),
+                "metric": metric,
+            }
             rows.append(row)
-            print(f"{case:14s} {model:18s} {param} = {res:<5d} N = {row['particles']:<7d} "
-                  f"{metric} = {row['error']:.4g}  wall {row['wall_s']:.1f} s", flush=True)
+            print(
+                f"{case:14s} {model:18s} {param} = {res:<5d} N = {row['particles']:<7d} "
+                f"{metric} = {row['error']:.4g}  wall {row['wall_s']:.1f} s",
+                flush=True,
+            )
     return rows
 
 

@@ -6,6 +6,7 @@ Prints case, model, variant, steps, wall s, energy-budget closure, outcome (ok, 
 that blows up must be stopped by the detection (NaN, density band, domain, wall crossing, dt collapse); a wrong
 result that nothing reports is the one outcome not allowed, so the Poiseuille variants also print their error.
 """
+
 import argparse
 import json
 import sys
@@ -50,8 +51,11 @@ def main():
         except SimulationError as err:
             m = json.loads((folder / "metrics.json").read_text())
             outcome = f"STOPPED: {str(err).split('; run stopped')[0]}"
-        print(f"{case:30s} {cfg.viscosity.model:17s} {variant:24s} {m['steps']:6d} {m['wall_s']:7.1f} "
-              f"{m.get('energy_budget_closure', float('nan')):9.3g}  {outcome}", flush=True)
+        print(
+            f"{case:30s} {cfg.viscosity.model:17s} {variant:24s} {m['steps']:6d} {m['wall_s']:7.1f} "
+            f"{m.get('energy_budget_closure', float('nan')):9.3g}  {outcome}",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

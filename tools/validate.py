@@ -6,6 +6,7 @@ Quick resolutions take a few minutes on 2 cores; --full runs the resolutions the
 REPORT/index.md (the table, the plots and links to each run's frames) and REPORT/<case>.png. Needs the `plots`
 extra (matplotlib).
 """
+
 import argparse
 import json
 import sys
@@ -44,53 +45,160 @@ class Check:
 
 CHECKS = [
     Check("taylor_green", "taylor_green", "l1_velocity_error", 0.02, [], ["params.nx=100"], resolution="nx"),
-    Check("poiseuille", "poiseuille", "profile_error_final", 0.01, [], ["params.ny=80", "params.nx=24"],
-          resolution="ny"),
+    Check(
+        "poiseuille", "poiseuille", "profile_error_final", 0.01, [], ["params.ny=80", "params.nx=24"], resolution="ny"
+    ),
     Check("couette", "couette", "profile_error_final", 0.01, [], ["params.ny=80", "params.nx=24"], resolution="ny"),
-    Check("dam_break", "dam_break", "front_error_mean", 0.05, ["params.a_over_dx=25", "time.end=0.25"],
-          ["time.end=0.3"], resolution="a_over_dx"),
+    Check(
+        "dam_break",
+        "dam_break",
+        "front_error_mean",
+        0.05,
+        ["params.a_over_dx=25", "time.end=0.25"],
+        ["time.end=0.3"],
+        resolution="a_over_dx",
+    ),
     # the other experiment, from the same run
-    Check("dam_break koshizuka_oka", "dam_break", "front_error_mean_koshizuka_oka", 0.05,
-          ["params.a_over_dx=25", "time.end=0.25"], ["time.end=0.3"], resolution="a_over_dx"),
-    Check("elliptical_drop", "elliptical_drop", "semi_axis_error", 0.02, [], ["params.R_over_dx=80"],
-          resolution="R_over_dx"),
-    Check("acoustic_decay MG", "acoustic_decay", "gamma_relative_error", 0.05, ["time.end=1.0"], [],
-          resolution="nx"),
-    Check("acoustic_decay Morris", "acoustic_decay", "gamma_relative_error", 0.05,
-          ["time.end=1.0", "viscosity={model: morris, nu: 0.01}"], ["viscosity={model: morris, nu: 0.01}"],
-          resolution="nx"),
-    Check("acoustic_decay MG+bulk", "acoustic_decay", "gamma_relative_error", 0.05,
-          ["time.end=1.0", "viscosity.bulk={kappa: 0.1}"], ["viscosity.bulk={kappa: 0.1}"], resolution="nx"),
-    Check("standing_wave MG", "standing_wave", "energy_decay_relative_error", 0.03, [], ["params.H_over_dx=60"],
-          resolution="H_over_dx"),
-    Check("standing_wave Morris", "standing_wave", "energy_decay_relative_error", 0.03, ["viscosity.model=morris"],
-          ["params.H_over_dx=60", "viscosity.model=morris"], resolution="H_over_dx"),
-    Check("extensional_patch MG", "extensional_patch", "dissipation_ratio", 0.02, ["params.n=80", "time.end=0.001"],
-          ["params.n=160", "time.end=0.001"], target=1.0, resolution="n"),
-    Check("extensional_patch Morris", "extensional_patch", "dissipation_ratio", 0.02,
-          ["params.n=80", "time.end=0.001", "viscosity.model=morris"],
-          ["params.n=160", "time.end=0.001", "viscosity.model=morris"], target=0.5, resolution="n"),
+    Check(
+        "dam_break koshizuka_oka",
+        "dam_break",
+        "front_error_mean_koshizuka_oka",
+        0.05,
+        ["params.a_over_dx=25", "time.end=0.25"],
+        ["time.end=0.3"],
+        resolution="a_over_dx",
+    ),
+    Check(
+        "elliptical_drop",
+        "elliptical_drop",
+        "semi_axis_error",
+        0.02,
+        [],
+        ["params.R_over_dx=80"],
+        resolution="R_over_dx",
+    ),
+    Check("acoustic_decay MG", "acoustic_decay", "gamma_relative_error", 0.05, ["time.end=1.0"], [], resolution="nx"),
+    Check(
+        "acoustic_decay Morris",
+        "acoustic_decay",
+        "gamma_relative_error",
+        0.05,
+        ["time.end=1.0", "viscosity={model: morris, nu: 0.01}"],
+        ["viscosity={model: morris, nu: 0.01}"],
+        resolution="nx",
+    ),
+    Check(
+        "acoustic_decay MG+bulk",
+        "acoustic_decay",
+        "gamma_relative_error",
+        0.05,
+        ["time.end=1.0", "viscosity.bulk={kappa: 0.1}"],
+        ["viscosity.bulk={kappa: 0.1}"],
+        resolution="nx",
+    ),
+    Check(
+        "standing_wave MG",
+        "standing_wave",
+        "energy_decay_relative_error",
+        0.03,
+        [],
+        ["params.H_over_dx=60"],
+        resolution="H_over_dx",
+    ),
+    Check(
+        "standing_wave Morris",
+        "standing_wave",
+        "energy_decay_relative_error",
+        0.03,
+        ["viscosity.model=morris"],
+        ["params.H_over_dx=60", "viscosity.model=morris"],
+        resolution="H_over_dx",
+    ),
+    Check(
+        "extensional_patch MG",
+        "extensional_patch",
+        "dissipation_ratio",
+        0.02,
+        ["params.n=80", "time.end=0.001"],
+        ["params.n=160", "time.end=0.001"],
+        target=1.0,
+        resolution="n",
+    ),
+    Check(
+        "extensional_patch Morris",
+        "extensional_patch",
+        "dissipation_ratio",
+        0.02,
+        ["params.n=80", "time.end=0.001", "viscosity.model=morris"],
+        ["params.n=160", "time.end=0.001", "viscosity.model=morris"],
+        target=0.5,
+        resolution="n",
+    ),
 ]
 IMPACT = ["output.frame_interval=null", "output.snapshot_interval=null"]
-RISE_EXPERIMENT = float(np.median([rise_time(*buchner("buchner_2002_P1", source), after=2.0)
-                                   for source in BUCHNER["buchner_2002_P1"]]))
+RISE_EXPERIMENT = float(
+    np.median([rise_time(*buchner("buchner_2002_P1", source), after=2.0) for source in BUCHNER["buchner_2002_P1"]])
+)
 CHECKS += [
-    Check("wall_impact P1 rise", "dam_break_wall_impact", "P1_rise_time", 0.1, IMPACT + ["params.H_over_dx=25"],
-          IMPACT + ["params.H_over_dx=100"], target=RISE_EXPERIMENT, resolution="H_over_dx"),
-] + [Check(f"wall_impact {sensor[-2:]} {source}", "dam_break_wall_impact", f"{sensor[-2:]}_mean_deviation_{source}",
-           0.05, IMPACT + ["params.H_over_dx=25"], IMPACT + ["params.H_over_dx=100"], resolution="H_over_dx")
-     for sensor in BUCHNER for source in BUCHNER[sensor]]
+    Check(
+        "wall_impact P1 rise",
+        "dam_break_wall_impact",
+        "P1_rise_time",
+        0.1,
+        IMPACT + ["params.H_over_dx=25"],
+        IMPACT + ["params.H_over_dx=100"],
+        target=RISE_EXPERIMENT,
+        resolution="H_over_dx",
+    ),
+] + [
+    Check(
+        f"wall_impact {sensor[-2:]} {source}",
+        "dam_break_wall_impact",
+        f"{sensor[-2:]}_mean_deviation_{source}",
+        0.05,
+        IMPACT + ["params.H_over_dx=25"],
+        IMPACT + ["params.H_over_dx=100"],
+        resolution="H_over_dx",
+    )
+    for sensor in BUCHNER
+    for source in BUCHNER[sensor]
+]
 CHANNEL = ["output.frame_interval=null", "output.snapshot_interval=null"]
-CHECKS += [Check(f"decelerating_channel sigma={sigma}", "decelerating_channel", "decay_rate_relative_error", 0.03,
-                 CHANNEL + [f"params.sigma={sigma}"], CHANNEL + [f"params.sigma={sigma}", "params.ny=80"],
-                 resolution="ny") for sigma in (0, 1, 4)]
+CHECKS += [
+    Check(
+        f"decelerating_channel sigma={sigma}",
+        "decelerating_channel",
+        "decay_rate_relative_error",
+        0.03,
+        CHANNEL + [f"params.sigma={sigma}"],
+        CHANNEL + [f"params.sigma={sigma}", "params.ny=80"],
+        resolution="ny",
+    )
+    for sigma in (0, 1, 4)
+]
 # the bulk viscosity as the pressure shows it: lambda' / nu of MG + bulk (the flow's 4), and of MG alone (its 1)
-CHECKS += [Check("decelerating_channel p MG+bulk", "decelerating_channel", "second_viscosity_ratio", 1.0,
-                 CHANNEL + ["params.sigma=4"], CHANNEL + ["params.sigma=4", "params.ny=80"], target=4.0,
-                 resolution="ny"),
-           Check("decelerating_channel p MG", "decelerating_channel", "second_viscosity_ratio", 1.0,
-                 CHANNEL + ["params.sigma=4", "viscosity.bulk=null"],
-                 CHANNEL + ["params.sigma=4", "viscosity.bulk=null", "params.ny=80"], target=1.0, resolution="ny")]
+CHECKS += [
+    Check(
+        "decelerating_channel p MG+bulk",
+        "decelerating_channel",
+        "second_viscosity_ratio",
+        1.0,
+        CHANNEL + ["params.sigma=4"],
+        CHANNEL + ["params.sigma=4", "params.ny=80"],
+        target=4.0,
+        resolution="ny",
+    ),
+    Check(
+        "decelerating_channel p MG",
+        "decelerating_channel",
+        "second_viscosity_ratio",
+        1.0,
+        CHANNEL + ["params.sigma=4", "viscosity.bulk=null"],
+        CHANNEL + ["params.sigma=4", "viscosity.bulk=null", "params.ny=80"],
+        target=1.0,
+        resolution="ny",
+    ),
+]
 
 
 _RUNS = {}  # (case, overrides) -> the run: rows that read one run share it
@@ -107,8 +215,15 @@ def run_check(check: Check, full: bool, report: Path):
     value = result.metrics.get(check.metric)
     ok = value is not None and abs(value - check.target) <= check.bar
     resolution = f"{check.resolution} = {cfg.params.get(check.resolution, '?'):g}, N = {result.metrics['particles']}"
-    return {"check": check, "cfg": cfg, "folder": result.folder, "metrics": result.metrics, "value": value,
-            "ok": ok, "resolution": resolution}
+    return {
+        "check": check,
+        "cfg": cfg,
+        "folder": result.folder,
+        "metrics": result.metrics,
+        "value": value,
+        "ok": ok,
+        "resolution": resolution,
+    }
 
 
 def plot_row(row, report: Path) -> Path | None:
@@ -170,8 +285,10 @@ def main():
     report = Path(args.report)
     report.mkdir(parents=True, exist_ok=True)
     rows = []
-    header = f"{'check':30s} {'model':18s} {'resolution':28s} {'metric':26s} {'value':>9s} {'reference':>12s} " \
-             f"{'pass':>5s} {'wall s':>7s}"
+    header = (
+        f"{'check':30s} {'model':18s} {'resolution':28s} {'metric':26s} {'value':>9s} {'reference':>12s} "
+        f"{'pass':>5s} {'wall s':>7s}"
+    )
     print(header)
     for check in CHECKS:
         if args.only and check.name.split()[0] not in args.only and check.name not in args.only:
@@ -180,25 +297,47 @@ def main():
         row["plot"] = plot_row(row, report)
         rows.append(row)
         m = row["metrics"]
-        print(f"{check.name:30s} {m['viscous_model']:18s} {row['resolution']:28s} {check.metric:26s} "
-              f"{row['value']:9.4g} {f'{check.target:g} +- {check.bar:g}':>12s} {'yes' if row['ok'] else 'NO':>5s} "
-              f"{m['wall_s']:7.1f}", flush=True)
+        print(
+            f"{check.name:30s} {m['viscous_model']:18s} {row['resolution']:28s} {check.metric:26s} "
+            f"{row['value']:9.4g} {f'{check.target:g} +- {check.bar:g}':>12s} {'yes' if row['ok'] else 'NO':>5s} "
+            f"{m['wall_s']:7.1f}",
+            flush=True,
+        )
     write_index(report, rows, args.full)
-    (report / "results.json").write_text(json.dumps(
-        [{"check": r["check"].name, "metric": r["check"].metric, "value": r["value"], "target": r["check"].target,
-          "bar": r["check"].bar, "pass": r["ok"], "wall_s": r["metrics"]["wall_s"], "resolution": r["resolution"]}
-         for r in rows], indent=2))
+    (report / "results.json").write_text(
+        json.dumps(
+            [
+                {
+                    "check": r["check"].name,
+                    "metric": r["check"].metric,
+                    "value": r["value"],
+                    "target": r["check"].target,
+                    "bar": r["check"].bar,
+                    "pass": r["ok"],
+                    "wall_s": r["metrics"]["wall_s"],
+                    "resolution": r["resolution"],
+                }
+                for r in rows
+            ],
+            indent=2,
+        )
+    )
     print(f"report: {report / 'index.md'}")
 
 
 def write_index(report: Path, rows, full: bool) -> None:
-    lines = [f"# taichi-sph validation ({'full' if full else 'quick'} resolution)", "",
-             "| check | model | resolution | metric | value | reference | pass | wall s |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"# taichi-sph validation ({'full' if full else 'quick'} resolution)",
+        "",
+        "| check | model | resolution | metric | value | reference | pass | wall s |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         c, m = r["check"], r["metrics"]
-        lines.append(f"| {c.name} | {m['viscous_model']} | {r['resolution']} | {c.metric} | {r['value']:.4g} | "
-                     f"{c.target:g} +- {c.bar:g} | {'yes' if r['ok'] else 'no'} | {m['wall_s']:.1f} |")
+        lines.append(
+            f"| {c.name} | {m['viscous_model']} | {r['resolution']} | {c.metric} | {r['value']:.4g} | "
+            f"{c.target:g} +- {c.bar:g} | {'yes' if r['ok'] else 'no'} | {m['wall_s']:.1f} |"
+        )
     for r in rows:
         lines += ["", f"## {r['check'].name}", ""]
         if r["plot"] is not None:

@@ -5,6 +5,7 @@ checks (``checks``) and README's key table (``reference``).
 Numbers may be written as arithmetic on the case's ``params`` (``hi: ["4*a", "3*a"]``), so one
 ``--set params.a=0.0572`` rescales a whole geometry.
 """
+
 from .checks import validate  # noqa: F401
 from .convert import convert  # noqa: F401
 from .expressions import evaluate  # noqa: F401

@@ -1,9 +1,12 @@
 """Physical sense of a converted case: positive sizes, boxes inside boxes, consistent dimensions, model checks."""
+
 from __future__ import annotations
 
 from ..viscosity import ADDONS as VISCOSITY_ADDONS
 from ..viscosity import REGISTRY as VISCOSITY_MODELS
 from .schema import CaseConfig, ConfigError
+
+
 def validate(cfg: CaseConfig) -> None:
     n = cfg.dim
     if n not in (2, 3):
@@ -12,8 +15,10 @@ def validate(cfg: CaseConfig) -> None:
     _positive(cfg.fluid.c0, "fluid.c0")
     _positive(cfg.fluid.rho0, "fluid.rho0")
     if not cfg.kernel.h_over_dx >= 1.0:
-        raise ConfigError(f"kernel.h_over_dx: expected a number >= 1 (h below dx leaves a particle with almost no "
-                          f"neighbours inside the kernel support), got {cfg.kernel.h_over_dx}")
+        raise ConfigError(
+            f"kernel.h_over_dx: expected a number >= 1 (h below dx leaves a particle with almost no "
+            f"neighbours inside the kernel support), got {cfg.kernel.h_over_dx}"
+        )
     _positive(cfg.time.end, "time.end")
     _positive(cfg.time.cfl, "time.cfl")
     if cfg.time.dt is not None:
@@ -68,15 +73,18 @@ def _geometry(cfg: CaseConfig) -> None:
         if dx > side:
             raise ConfigError(f"dx: {dx:g} is larger than {path} (smallest side {side:g}); expected dx <= {side:g}")
         if tank is not None and any(block.lo[a] < tank.lo[a] or block.hi[a] > tank.hi[a] for a in range(n)):
-            raise ConfigError(f"{path}: block {block.lo} .. {block.hi} lies outside geometry.tank "
-                              f"{tank.lo} .. {tank.hi}")
+            raise ConfigError(
+                f"{path}: block {block.lo} .. {block.hi} lies outside geometry.tank {tank.lo} .. {tank.hi}"
+            )
         if d.lo is not None and any(block.lo[a] < d.lo[a] or block.hi[a] > d.hi[a] for a in range(n)):
             raise ConfigError(f"{path}: block {block.lo} .. {block.hi} lies outside the domain {d.lo} .. {d.hi}")
     for axis, periodic in enumerate(d.periodic or []):
         cells = (d.hi[axis] - d.lo[axis]) / dx
         if periodic and abs(cells - round(cells)) > 1e-6:
-            raise ConfigError(f"domain.hi: periodic axis {axis} is {cells:.4g} dx long; expected a whole number of "
-                              f"dx, or the lattice leaves a gap at the periodic seam")
+            raise ConfigError(
+                f"domain.hi: periodic axis {axis} is {cells:.4g} dx long; expected a whole number of "
+                f"dx, or the lattice leaves a gap at the periodic seam"
+            )
     kind = cfg.initial.type
     if kind == "hydrostatic" and cfg.gravity is None:
         raise ConfigError("initial.type: 'hydrostatic' needs gravity")
@@ -89,8 +97,14 @@ def _body_force(cfg: CaseConfig) -> None:
     """A body force field is 2-D, with positive scales; its exact flow is what the initial field and the relaxation
     zones take, so these need it; the zones straddle the seam of a periodic x axis."""
     bf = cfg.body_force
-    needs = [key for key, used in (("initial.type", cfg.initial.type == "decelerating_channel"),
-                                   ("relaxation", cfg.relaxation is not None)) if used]
+    needs = [
+        key
+        for key, used in (
+            ("initial.type", cfg.initial.type == "decelerating_channel"),
+            ("relaxation", cfg.relaxation is not None),
+        )
+        if used
+    ]
     if bf is None:
         if needs:
             raise ConfigError(f"{needs[0]}: needs body_force (type: decelerating_channel): the exact flow it takes")
@@ -100,15 +114,17 @@ def _body_force(cfg: CaseConfig) -> None:
     for key in ("U0", "L", "x0", "nu"):
         _positive(getattr(bf, key), f"body_force.{key}")
     if not bf.sigma > -2:
-        raise ConfigError(f"body_force.sigma: expected a number > -2 (alpha^2 = (sigma + 2) / (sigma + 3) > 0), "
-                          f"got {bf.sigma}")
+        raise ConfigError(
+            f"body_force.sigma: expected a number > -2 (alpha^2 = (sigma + 2) / (sigma + 3) > 0), got {bf.sigma}"
+        )
     relax = cfg.relaxation
     if relax is not None:
         if len(relax.interior) != 2 or not relax.interior[1] > relax.interior[0]:
             raise ConfigError(f"relaxation.interior: expected [x_lo, x_hi] with x_hi > x_lo, got {relax.interior}")
         if cfg.domain.lo is None or not (cfg.domain.periodic or [False])[0]:
-            raise ConfigError("relaxation: the buffer zones straddle the seam of a periodic x axis "
-                              "(domain.periodic: [true, ...])")
+            raise ConfigError(
+                "relaxation: the buffer zones straddle the seam of a periodic x axis (domain.periodic: [true, ...])"
+            )
 
 
 def _positive(value: float, path: str) -> None:

@@ -1,4 +1,5 @@
 """Raw YAML values into the typed schema; every error names the key path and what was expected."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -10,6 +11,8 @@ from ..viscosity import ADDONS as VISCOSITY_ADDONS
 from ..viscosity import REGISTRY as VISCOSITY_MODELS
 from .expressions import evaluate, suggest
 from .schema import ConfigError, Registered, ViscosityConfig
+
+
 def describe(tp) -> str:
     origin = typing.get_origin(tp)
     if _registered(tp):
@@ -98,8 +101,10 @@ def as_dataclass(cls, value, path: str, names: dict[str, float]):
     known = {yaml_key(f): f for f in dataclasses.fields(cls)}
     for key in value:
         if key not in known:
-            raise ConfigError(f"{key_path(path, key)}: unknown key{suggest(str(key), known)}; "
-                              + (f"known keys: {', '.join(known)}" if known else "this section takes no keys"))
+            raise ConfigError(
+                f"{key_path(path, key)}: unknown key{suggest(str(key), known)}; "
+                + (f"known keys: {', '.join(known)}" if known else "this section takes no keys")
+            )
     kwargs = {}
     for key, f in known.items():
         if key in value:
@@ -120,15 +125,19 @@ def _viscosity(value, path: str, names: dict[str, float]) -> ViscosityConfig:
     value = dict(value or {})
     model = value.pop("model", "none")
     if not isinstance(model, str) or model not in VISCOSITY_MODELS:
-        raise ConfigError(f"{path}.model: unknown viscous model {model!r}{suggest(str(model), VISCOSITY_MODELS)}; "
-                          f"known models: {', '.join(VISCOSITY_MODELS)}")
+        raise ConfigError(
+            f"{path}.model: unknown viscous model {model!r}{suggest(str(model), VISCOSITY_MODELS)}; "
+            f"known models: {', '.join(VISCOSITY_MODELS)}"
+        )
     addons = {}
     for key, addon in VISCOSITY_ADDONS.items():
         given = value.pop(key, None)
         if given is not None:
             if model != addon.COMPLETES:
-                raise ConfigError(f"{path}.{key}: the {key} term completes the {addon.COMPLETES} stress; use it "
-                                  f"with model: {addon.COMPLETES} (got {model!r})")
+                raise ConfigError(
+                    f"{path}.{key}: the {key} term completes the {addon.COMPLETES} stress; use it "
+                    f"with model: {addon.COMPLETES} (got {model!r})"
+                )
             addons[key] = as_dataclass(addon.Params, given, f"{path}.{key}", names)
     params = as_dataclass(VISCOSITY_MODELS[model].Params, value, path, names)
     return ViscosityConfig(model=model, params=params, **addons)
@@ -138,5 +147,3 @@ def key_path(path: str, key: str | None = None) -> str:
     if key is None:
         return path or "(top level)"
     return f"{path}.{key}" if path else str(key)
-
-

@@ -1,5 +1,6 @@
 """Numbers written as arithmetic on the case's ``params`` (``hi: ["4*a", "3*a"]``): a small evaluator that allows
 nothing else."""
+
 from __future__ import annotations
 
 import ast
@@ -8,10 +9,23 @@ import math
 import operator
 
 from .schema import ConfigError
-_BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
-           ast.Div: operator.truediv, ast.Pow: operator.pow}
-_FUNCS = {"sqrt": math.sqrt, "sin": math.sin, "cos": math.cos, "exp": math.exp, "tanh": math.tanh,
-          "ceil": lambda x: float(math.ceil(x)), "floor": lambda x: float(math.floor(x))}
+
+_BINOPS = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
+_FUNCS = {
+    "sqrt": math.sqrt,
+    "sin": math.sin,
+    "cos": math.cos,
+    "exp": math.exp,
+    "tanh": math.tanh,
+    "ceil": lambda x: float(math.ceil(x)),
+    "floor": lambda x: float(math.floor(x)),
+}
 
 
 def evaluate(expr: str, names: dict[str, float], path: str) -> float:
@@ -29,8 +43,10 @@ def evaluate(expr: str, names: dict[str, float], path: str) -> float:
             return -ev(node.operand) if isinstance(node.op, ast.USub) else ev(node.operand)
         if isinstance(node, ast.Name):
             if node.id not in scope:
-                raise ConfigError(f"{path}: '{expr}' is not a number, and '{node.id}' is not a name in params"
-                                  f"{suggest(node.id, scope)}")
+                raise ConfigError(
+                    f"{path}: '{expr}' is not a number, and '{node.id}' is not a name in params"
+                    f"{suggest(node.id, scope)}"
+                )
             return scope[node.id]
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _FUNCS:
             return _FUNCS[node.func.id](*[ev(a) for a in node.args])
@@ -54,5 +70,3 @@ def evaluate(expr: str, names: dict[str, float], path: str) -> float:
 def suggest(word: str, choices) -> str:
     close = difflib.get_close_matches(word, list(choices), n=1)
     return f" (did you mean '{close[0]}'?)" if close else ""
-
-

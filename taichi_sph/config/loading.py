@@ -1,5 +1,6 @@
 """Case files: reading (with the line of every key), ``extends``, ``--set`` overrides, loading with the checks, and
 dumping the resolved case."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -12,6 +13,8 @@ from ..viscosity import REGISTRY as VISCOSITY_MODELS
 from .checks import validate
 from .convert import as_dataclass, convert, yaml_key
 from .schema import CaseConfig, ConfigError
+
+
 def apply_override(raw: dict, assignment: str) -> None:
     """Apply ``a.b.0.c=VALUE`` (VALUE parsed as YAML) to the raw case mapping in place."""
     if "=" not in assignment:
@@ -22,7 +25,7 @@ def apply_override(raw: dict, assignment: str) -> None:
     node = raw
     for depth, part in enumerate(parts):
         last = depth == len(parts) - 1
-        where = ".".join(parts[:depth + 1])
+        where = ".".join(parts[: depth + 1])
         if isinstance(node, list):
             if not part.isdigit() or int(part) >= len(node):
                 raise ConfigError(f"--set {key}: '{where}' needs an index below {len(node)}")
@@ -60,8 +63,10 @@ def _read(path: Path):
     try:
         text = path.read_text(encoding="utf-8")
     except UnicodeDecodeError as err:
-        raise ConfigError(f"{path}: not a YAML case file (not UTF-8 text: byte {err.start} is "
-                          f"{err.object[err.start:err.start + 1]!r})") from None
+        raise ConfigError(
+            f"{path}: not a YAML case file (not UTF-8 text: byte {err.start} is "
+            f"{err.object[err.start : err.start + 1]!r})"
+        ) from None
     try:
         raw = yaml.safe_load(text)
         node = yaml.compose(text)
@@ -156,8 +161,11 @@ def _merge(base: dict, top: dict) -> dict:
     out = dict(base)
     for key, value in top.items():
         old = out.get(key)
-        same_kind = isinstance(old, dict) and all(value.get(k, old.get(k)) == old.get(k) for k in ("model", "type")) \
-            if isinstance(value, dict) else False
+        same_kind = (
+            isinstance(old, dict) and all(value.get(k, old.get(k)) == old.get(k) for k in ("model", "type"))
+            if isinstance(value, dict)
+            else False
+        )
         out[key] = _merge(old, value) if same_kind else value
     return out
 
@@ -184,5 +192,3 @@ def _as_dict(obj):
 
 def dump(cfg: CaseConfig) -> str:
     return yaml.safe_dump(to_dict(cfg), sort_keys=False)
-
-

@@ -1,4 +1,5 @@
 """README's case-key table, from the schema's annotations."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -9,6 +10,8 @@ import yaml
 from ..viscosity import REGISTRY as VISCOSITY_MODELS
 from .convert import describe, yaml_key
 from .schema import CaseConfig
+
+
 def reference_rows():
     """(key, type, default, meaning) of every case key, from the config types (README's table)."""
     rows = []
@@ -46,5 +49,3 @@ def reference_markdown() -> str:
     for key, kind, default, meaning in reference_rows():
         lines.append(f"| `{key}` | {kind} | {default} | {meaning.replace('|', '/')} |")
     return "\n".join(lines)
-
-

@@ -1,4 +1,5 @@
 """The case schema: one dataclass per YAML section, each field annotated with its meaning (README's key table)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ class ConfigError(ValueError):
 
 class Registered(str):
     """A key that names an entry of a registry (read when a case is loaded: a term registered later counts)."""
+
     registry: dict = {}
 
 
@@ -54,8 +56,9 @@ class Block:
 class WallBlock:
     lo: A[list[float], "lower corner (m)"]
     hi: A[list[float], "upper corner (m)"]
-    velocity: A[Optional[list[float]], "velocity of a plate moving in its own plane (m/s); the particles stay put"] \
-        = None
+    velocity: A[Optional[list[float]], "velocity of a plate moving in its own plane (m/s); the particles stay put"] = (
+        None
+    )
 
 
 @dataclass
@@ -82,18 +85,31 @@ class DomainConfig:
 
 @dataclass
 class InitialConfig:
-    type: A[Literal["rest", "hydrostatic", "taylor_green", "extensional", "acoustic_wave", "elliptical_drop",
-                    "decelerating_channel"],
-            "named initial field (decelerating_channel: body_force's exact flow at t = 0)"] = "rest"
+    type: A[
+        Literal[
+            "rest",
+            "hydrostatic",
+            "taylor_green",
+            "extensional",
+            "acoustic_wave",
+            "elliptical_drop",
+            "decelerating_channel",
+        ],
+        "named initial field (decelerating_channel: body_force's exact flow at t = 0)",
+    ] = "rest"
     U: A[float, "amplitude of the analytic field (m/s; 1/s for extensional)"] = 1.0
 
 
 @dataclass
 class BodyForceConfig:
     """A body force that is a field of position and time, with the exact flow it drives."""
-    type: A[Literal["decelerating_channel"], "named field: the seed's compression-expansion flow "
-            "u = U0 cosh(b x) / cosh(b x0) sin(pi y / L) exp(-nu alpha^2 (pi / L)^2 t), v = 0, "
-            "rho = rho0 cosh(b x0) / cosh(b x)"]
+
+    type: A[
+        Literal["decelerating_channel"],
+        "named field: the seed's compression-expansion flow "
+        "u = U0 cosh(b x) / cosh(b x0) sin(pi y / L) exp(-nu alpha^2 (pi / L)^2 t), v = 0, "
+        "rho = rho0 cosh(b x0) / cosh(b x)",
+    ]
     U0: A[float, "velocity amplitude at x = x0 (m/s)"]
     L: A[float, "half the period in y (m): u = 0 at y = 0 and L"]
     x0: A[float, "where rho = rho0 (m); b x0 <= 0.5 keeps the x-spacing within ~13 %"]
@@ -103,8 +119,11 @@ class BodyForceConfig:
 
 @dataclass
 class RelaxationConfig:
-    interior: A[list[float], "[x_lo, x_hi] (m): every step, fluid particles outside it take body_force's exact "
-                "u, v and rho (buffer zones; at least one kernel support wide up to the periodic seam)"]
+    interior: A[
+        list[float],
+        "[x_lo, x_hi] (m): every step, fluid particles outside it take body_force's exact "
+        "u, v and rho (buffer zones; at least one kernel support wide up to the periodic seam)",
+    ]
 
 
 @dataclass
@@ -152,18 +171,21 @@ class OutputConfig:
     color_by: A[Literal["speed", "pressure", "density", "vorticity"], "field that colours the frames"] = "speed"
     color_range: A[Optional[list[float]], "[low, high] of the colour map (default from c0)"] = None
     image_size: A[list[int], "frame size (pixels)"] = field(default_factory=lambda: [800, 600])
-    renderer: A[Literal["auto", "ggui", "gui"], "GGUI offscreen, Taichi's CPU ti.GUI, or GGUI where Vulkan exists"] \
-        = "auto"
+    renderer: A[Literal["auto", "ggui", "gui"], "GGUI offscreen, Taichi's CPU ti.GUI, or GGUI where Vulkan exists"] = (
+        "auto"
+    )
 
 
 @dataclass
 class StopConfig:
     """Blow-up detection: the run stops when one of these is crossed."""
+
     density_deviation: A[float, "largest allowed max abs(rho - rho0) / rho0"] = 0.2
     dt_fraction: A[float, "smallest allowed dt over the first dt"] = 1e-3
     energy_growth: A[float, "largest allowed gain of the energy budget, in units of the energy that moved"] = 10.0
-    wall_penetration: A[float, "deepest a fluid particle may sit inside wall material (in dx) before it counts "
-                               "as crossing the wall"] = 0.5
+    wall_penetration: A[
+        float, "deepest a fluid particle may sit inside wall material (in dx) before it counts as crossing the wall"
+    ] = 0.5
 
 
 @dataclass
@@ -191,10 +213,15 @@ class ChannelDecayProbe:
 @dataclass
 class PressureGauge:
     name: A[str, "its column in pressure.csv"]
-    position: A[list[float], "the point (m; on a periodic axis, its image in the box); a wall gauge sits half a "
-                             "dx to one h off the wall surface"]
-    reference: A[Optional[Literal["buchner_2002_P1", "buchner_2002_P2"]], "score against a Buchner 2002 sensor: "
-                 "p / (rho0 g H) against t sqrt(g / H), H the height of the fluid"] = None
+    position: A[
+        list[float],
+        "the point (m; on a periodic axis, its image in the box); a wall gauge sits half a "
+        "dx to one h off the wall surface",
+    ]
+    reference: A[
+        Optional[Literal["buchner_2002_P1", "buchner_2002_P2"]],
+        "score against a Buchner 2002 sensor: p / (rho0 g H) against t sqrt(g / H), H the height of the fluid",
+    ] = None
 
 
 @dataclass
@@ -202,8 +229,11 @@ class HeightGauge:
     name: A[str, "its column in height.csv"]
     x: A[float, "the vertical line's x (m)"]
     z: A[Optional[float], "3-D: its z (m)"] = None
-    reference: A[Optional[Literal["martin_moyce"]], "compare H / (n^2 a) with Martin & Moyce's residual column "
-                 "(a gauge at the back wall of a dam break with probes.front)"] = None
+    reference: A[
+        Optional[Literal["martin_moyce"]],
+        "compare H / (n^2 a) with Martin & Moyce's residual column "
+        "(a gauge at the back wall of a dam break with probes.front)",
+    ] = None
 
 
 @dataclass
@@ -214,16 +244,25 @@ class ProbesConfig:
     channel: A[Optional[ChannelProbe], "profile against the Poiseuille/Couette series (channel.csv)"] = None
     taylor_green: A[bool, "velocity errors and decay rate against the exact vortex (taylor_green.csv)"] = False
     elliptical_drop: A[bool, "semi-axes against the Monaghan 1994 ODE (semi_axes.csv)"] = False
-    channel_decay: A[Optional[ChannelDecayProbe], "decelerating channel: interior kinetic energy and velocity "
-                     "error against body_force's exact flow (channel_decay.csv), the fitted decay rate"] = None
-    standing_wave: A[bool, "decay of the kinetic-energy maxima against 4 nu k^2 (Morris: 2 nu k^2; "
-                           "geometry.fluid.0.wave)"] = False
-    pressure: A[list[PressureGauge], "point pressure gauges: Shepard sums over fluid particles, NaN where dry "
-                "(pressure.csv)"] = field(default_factory=list)
-    height: A[list[HeightGauge], "free-surface elevation gauges: the highest point of the line where the fluid "
-              "kernel sum is 1/2 (height.csv)"] = field(default_factory=list)
-    pressure_interval: A[Optional[float], "simulated seconds between rows of pressure.csv and height.csv "
-                         "(default: every diagnostics row)"] = None
+    channel_decay: A[
+        Optional[ChannelDecayProbe],
+        "decelerating channel: interior kinetic energy and velocity "
+        "error against body_force's exact flow (channel_decay.csv), the fitted decay rate",
+    ] = None
+    standing_wave: A[
+        bool, "decay of the kinetic-energy maxima against 4 nu k^2 (Morris: 2 nu k^2; geometry.fluid.0.wave)"
+    ] = False
+    pressure: A[
+        list[PressureGauge], "point pressure gauges: Shepard sums over fluid particles, NaN where dry (pressure.csv)"
+    ] = field(default_factory=list)
+    height: A[
+        list[HeightGauge],
+        "free-surface elevation gauges: the highest point of the line where the fluid kernel sum is 1/2 (height.csv)",
+    ] = field(default_factory=list)
+    pressure_interval: A[
+        Optional[float],
+        "simulated seconds between rows of pressure.csv and height.csv (default: every diagnostics row)",
+    ] = None
 
 
 @dataclass
@@ -237,12 +276,13 @@ class CaseConfig:
     description: A[str, "what the case shows"] = ""
     params: A[dict[str, float], "named numbers that other values may use in arithmetic"] = field(default_factory=dict)
     precision: A[Literal["f32", "f64"], "floating-point precision"] = "f32"
-    arch: A[Literal["cpu", "gpu", "cuda", "vulkan", "metal"],
-            "Taichi backend (gpu: the first GPU backend found)"] = "cpu"
+    arch: A[Literal["cpu", "gpu", "cuda", "vulkan", "metal"], "Taichi backend (gpu: the first GPU backend found)"] = (
+        "cpu"
+    )
     kernel: KernelConfig = field(default_factory=KernelConfig)
-    pressure_gradient: A[PressureForm,
-                         "p_a/rho_a^2 + p_b/rho_b^2, or (p_a + p_b)/(rho_a rho_b): the energy-conserving pair"] \
-        = "symmetric"
+    pressure_gradient: A[
+        PressureForm, "p_a/rho_a^2 + p_b/rho_b^2, or (p_a + p_b)/(rho_a rho_b): the energy-conserving pair"
+    ] = "symmetric"
     gravity: A[Optional[list[float]], "body force per unit mass (m/s^2); null for none"] = None
     body_force: A[Optional[BodyForceConfig], "a body force field of position and time (beside gravity)"] = None
     relaxation: A[Optional[RelaxationConfig], "buffer zones held at body_force's exact flow"] = None
@@ -260,5 +300,3 @@ class CaseConfig:
     @property
     def h(self) -> float:
         return self.kernel.h_over_dx * self.dx
-
-

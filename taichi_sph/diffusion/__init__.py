@@ -1,6 +1,7 @@
 """Density-diffusion registry: ``density_diffusion.type`` in a case names one module here. The contract of a module
 is in ``base.py``; every list of terms (config, the README's tables) is derived from this line.
 """
+
 from . import antuono, molteni, none
 from .base import Context, Row, Term  # noqa: F401 (the contract)
 

@@ -9,12 +9,16 @@ next step starts from; at start-up by a step with dt = 0). With grad_i W_ij = -r
 psi_ij . grad_i W_ij = [2 (rho_j - rho_i) + (<grad rho>_i^L + <grad rho>_j^L) . r_ij] F(r); the <grad rho>_i^L
 part factors out of the sum: D_i = coef (D + <grad rho>_i^L . m), m = sum_j r_ij F V_j. Fluid pairs only.
 """
+
 import taichi as ti
 
 from .base import Row, Term
 
-ROW = Row("Molteni-Colagrossi's sum less the renormalised density gradients' part: zero for a linear density "
-          "(a hydrostatic column), free surface included", "Antuono et al. 2010")
+ROW = Row(
+    "Molteni-Colagrossi's sum less the renormalised density gradients' part: zero for a linear density "
+    "(a hydrostatic column), free surface included",
+    "Antuono et al. 2010",
+)
 
 
 @ti.data_oriented
@@ -39,8 +43,9 @@ class Model(Term):
         return self.coef * (acc.D + self.grad_rho[i].dot(acc.m))
 
     def force_accumulator(self) -> dict:
-        return dict(L=ti.types.matrix(self.p.dim, self.p.dim, self.p.dtype),
-                    g=ti.types.vector(self.p.dim, self.p.dtype))
+        return dict(
+            L=ti.types.matrix(self.p.dim, self.p.dim, self.p.dtype), g=ti.types.vector(self.p.dim, self.p.dtype)
+        )
 
     @ti.func
     def force_pair(self, i, j, dr, vf, acc: ti.template()):

@@ -11,6 +11,7 @@ A term is one module, registered by one line in ``diffusion/__init__.py`` (``REG
 
 Its energy is the solver's, for every term: D_i changes the stored energy by m_i (p_i / rho_i^2) D_i.
 """
+
 from dataclasses import dataclass
 
 import taichi as ti
@@ -19,6 +20,7 @@ import taichi as ti
 @dataclass(frozen=True)
 class Context:
     """What a term needs to know of the scene."""
+
     h: float
     c0: float
 
@@ -26,6 +28,7 @@ class Context:
 @dataclass(frozen=True)
 class Row:
     """A term's line of the README's table."""
+
     computes: str
     source: str
 
@@ -42,6 +45,7 @@ class Term:
     ``carried``: (name, per-particle field) pairs it keeps from one step to the next (reordered with the particles,
     saved in snapshots).
     """
+
     carried = ()
 
     def force_accumulator(self) -> dict:

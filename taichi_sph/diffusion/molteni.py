@@ -4,13 +4,16 @@
 
 i.e. with grad_i W_ij = -r_ij F: psi_ij . grad_i W_ij = 2 (rho_j - rho_i) F(r). Fluid pairs only.
 """
+
 import taichi as ti
 
 from .base import Row, Term
 
-ROW = Row("`delta h c0 sum_j 2 (rho_j - rho_i) F V_j`: smooths the density; at a free surface not zero for a "
-          "hydrostatic density",
-          "Molteni & Colagrossi 2009")
+ROW = Row(
+    "`delta h c0 sum_j 2 (rho_j - rho_i) F V_j`: smooths the density; at a free surface not zero for a "
+    "hydrostatic density",
+    "Molteni & Colagrossi 2009",
+)
 
 
 @ti.data_oriented

@@ -1,4 +1,5 @@
 """No density diffusion."""
+
 from .base import Row
 
 ROW = Row("D_i = 0", "")

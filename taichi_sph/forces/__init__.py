@@ -3,6 +3,7 @@ pair sums and accelerations are taken. ``pressure_gradient`` in a case names a f
 term's module decides from the case whether it is there (``make``). The contract of a term is in ``base.py``;
 every list (config, the README's table) is derived from these two lines.
 """
+
 from . import body_force, conjugate, gravity, repulsion, shifting, symmetric, viscous
 from .base import Context, Row, Term  # noqa: F401 (the contract)
 

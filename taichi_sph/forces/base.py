@@ -7,6 +7,7 @@ or a rider of the force pass that needs its pair sums (the shift's gradient). A 
 line of ``forces/__init__.py`` (``TERMS``); the pressure-gradient forms are chosen by ``pressure_gradient`` from
 ``PRESSURE`` and state their ``ROW`` of the README's table.
 """
+
 from dataclasses import dataclass
 
 import taichi as ti
@@ -15,6 +16,7 @@ import taichi as ti
 @dataclass(frozen=True)
 class Context:
     """What a term is made from: the validated case, what it resolves to, and the solver's parts it may read."""
+
     cfg: object
     physics: object  # resolved.Resolved
     particles: object
@@ -30,6 +32,7 @@ class Context:
 @dataclass(frozen=True)
 class Row:
     """A pressure-gradient form's line of the README's table."""
+
     pair: str
     source: str
 
@@ -52,6 +55,7 @@ class Term:
     names of ``solver.ROW``; ``potential(i)``: particle i's part of the potential energy, where ``has_potential``.
     ``carried``: (name, per-particle field) pairs kept from one step to the next (reordered, saved in snapshots).
     """
+
     carried = ()
     has_potential = False
     moves = False  # ``move(max_speed)`` moves the fluid particles after the step (the shift), then they are sorted

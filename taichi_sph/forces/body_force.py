@@ -1,6 +1,7 @@
 """A body force field of position and time, f(x, t) per unit mass (``body_force`` in a case; its formulas in
 ``taichi_sph/body_force.py``), taken at (x^(n+1), t^(n+1)) with the other forces. Its power sum_i m_i v_i . f
 enters the energy budget as ``body_work``, its time integral."""
+
 import taichi as ti
 
 from ..body_force import ChannelForce, exact_flow

@@ -5,6 +5,7 @@
 the energy conjugate of the continuity form drho_i/dt = rho_i sum_j V_j v_ij . grad_i W_ij: the pressure work
 equals minus the change of stored energy pair by pair, so the budget closes at the integrator's order.
 """
+
 import taichi as ti
 
 from .base import Row, Term
@@ -27,5 +28,4 @@ class Model(Term):
     @ti.func
     def pair(self, i, j, dr, r, f, acc: ti.template()):
         inv_rho_j = self.p.inv_rho[j]
-        acc.a -= self.p.mass[j] * ((acc.p_i + self.eos.pressure(self.p.rho[j])) * acc.inv_rho_i * inv_rho_j) * \
-            (-dr * f)
+        acc.a -= self.p.mass[j] * ((acc.p_i + self.eos.pressure(self.p.rho[j])) * acc.inv_rho_i * inv_rho_j) * (-dr * f)

@@ -1,5 +1,6 @@
 """Gravity, a uniform body force per unit mass: a_i = g, a compile-time constant, with the potential energy
 E_pot = -sum_i m_i g . x_i (``gravity`` in a case; none or all zeros: no term)."""
+
 import taichi as ti
 
 from .base import Term

@@ -7,6 +7,7 @@ Fluid at rest sits dx from the nearest wall particles (dx/2 from the surface), w
 conservative for fixed wall particles: E_wall = sum_f m_f sum_w phi(r_fw) enters the energy budget.
 Stiffness 2 K / r0^2: omega dt = 2 C_cfl sqrt(2 strength) (h = 2 dx), far below 2 for strength < 1.
 """
+
 import taichi as ti
 
 from .base import Term

@@ -7,6 +7,7 @@ applied after each step to fluid particles whose kernel support is full (sum_j V
 or near a free surface are not shifted: a simple free-surface guard). It moves particles towards uniform spacing,
 which keeps the pressure and viscous operators accurate in long runs; the fields are not re-interpolated
 (the shift is O(Ma h) per step)."""
+
 import taichi as ti
 
 from ..particles import FLUID
@@ -17,14 +18,16 @@ def make(ctx):
     if not ctx.physics.has("shifting"):
         return None
     cfg = ctx.cfg
-    return Shifting(cfg.shifting.R, cfg.shifting.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, ctx.particles, ctx.grid,
-                    ctx.kernel)
+    return Shifting(
+        cfg.shifting.R, cfg.shifting.n, cfg.time.cfl, cfg.fluid.c0, cfg.dx, ctx.particles, ctx.grid, ctx.kernel
+    )
 
 
 @ti.data_oriented
 class Shifting(Term):
     """The pair sums ride along the force pass (same positions and densities: the shift comes after the last
     kick); the shift itself is one loop after it (``move``), when max |v| of the new velocities is known."""
+
     moves = True
 
     def __init__(self, R: float, n: int, cfl: float, c0: float, dx: float, particles, grid, kernel):

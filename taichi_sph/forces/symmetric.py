@@ -5,6 +5,7 @@
 fluid and wall neighbours alike (a wall particle's p from walls.py). Momentum-conserving; with the continuity
 form of the density it leaves an O(Mach^2) imbalance of the energy budget.
 """
+
 import taichi as ti
 
 from .base import Row, Term

@@ -8,6 +8,7 @@ ask for it (``Term.at_free_slip_walls``). The viscous power P = sum_i m_i v_i . 
 P_w = sum_i m_i sum_w v_w . a_iw, is ``dissipated`` (<= 0 as summed; the diagnostics report minus it), and
 int P_w dt is ``wall_work`` (a moving wall's viscous force does work, not dissipation).
 """
+
 import taichi as ti
 
 from ..running import Running

@@ -2,6 +2,7 @@
 that completes a model (``viscosity.bulk``). The contract of a module is in ``base.py``; every list of models
 (config, CLI help, viewer, verify, the README's tables) is derived from these two lines.
 """
+
 from . import artificial, bulk, monaghan_gingold, morris, none
 from .base import Context, Effective, Term  # noqa: F401 (the contract)
 
@@ -36,7 +37,8 @@ def terms(cfg, particles) -> tuple:
         return ()
     eff = effective(cfg)
     return (model.Model(cfg.viscosity.params, ctx, particles),) + tuple(
-        ADDONS[key].Model(params, eff, ctx, particles) for key, params in addons_of(cfg).items())
+        ADDONS[key].Model(params, eff, ctx, particles) for key, params in addons_of(cfg).items()
+    )
 
 
 def samples() -> dict:

@@ -7,6 +7,7 @@ Same form as Monaghan-Gingold, so in the continuum limit it is a Newtonian visco
 nu = alpha h c0 / (2 (n + 2)) and second viscosity lambda = mu. ``approaching_only`` applies it to pairs with
 v_ab . r_ab < 0 only (DualSPHysics); the equivalence then holds in compression only.
 """
+
 from dataclasses import dataclass
 from typing import Annotated as A
 
@@ -15,8 +16,12 @@ import taichi as ti
 from .base import Effective, Row, Term
 
 SAMPLE = {"alpha": 0.05}
-ROW = Row("`alpha`, `approaching_only`", "Monaghan's artificial viscosity; a Newtonian viscosity with "
-          "`nu = alpha h c0 / (2 (n + 2))` (printed at start)", "mu", "linear and angular momentum")
+ROW = Row(
+    "`alpha`, `approaching_only`",
+    "Monaghan's artificial viscosity; a Newtonian viscosity with `nu = alpha h c0 / (2 (n + 2))` (printed at start)",
+    "mu",
+    "linear and angular momentum",
+)
 
 
 @dataclass

@@ -15,6 +15,7 @@ completes a model (the bulk term) is registered in ``ADDONS`` and read from ``vi
 
 An addon also states ``COMPLETES`` (the model it completes) and ``LABEL`` (its name in ``verify``).
 """
+
 from dataclasses import dataclass, replace
 
 import taichi as ti
@@ -23,6 +24,7 @@ import taichi as ti
 @dataclass(frozen=True)
 class Context:
     """What a model needs to know of the scene to state its viscosity."""
+
     dim: int
     h: float
     c0: float
@@ -41,6 +43,7 @@ class Effective:
     0.484 -> 1/2), so its waves decay at half the Newtonian rate.
     ``kinematic``: nu and lambda / rho are constant (mu_a = rho_a nu at each particle: ``rho_a a_a = rho_a nu
     lap(v) + ...``) rather than mu and lambda; mu and lambda above are then their values at rho0."""
+
     nu: float
     mu: float
     lam: float
@@ -56,8 +59,13 @@ class Effective:
 
     @classmethod
     def of(cls, mu: float, lam: float, ctx: Context) -> "Effective":
-        return cls(nu=mu / ctx.rho0, mu=mu, lam=lam, kappa=lam + 2.0 * mu / ctx.dim,
-                   diffusivity=max(mu, lam + 2.0 * mu) / ctx.rho0)
+        return cls(
+            nu=mu / ctx.rho0,
+            mu=mu,
+            lam=lam,
+            kappa=lam + 2.0 * mu / ctx.dim,
+            diffusivity=max(mu, lam + 2.0 * mu) / ctx.rho0,
+        )
 
     def with_lambda(self, lam: float, ctx: Context) -> "Effective":
         new = Effective.of(self.mu, lam, ctx)
@@ -67,6 +75,7 @@ class Effective:
 @dataclass(frozen=True)
 class Row:
     """A term's line of the README's model table."""
+
     keys: str
     computes: str
     lam: str
@@ -87,6 +96,7 @@ class Term:
     ``inv_rho_of(i)``, what a pair multiplies it by, is 1 instead of 1 / rho_i (needs ``self.p``, the particles;
     their ``inv_rho`` is current in every pass).
     """
+
     kinematic = False
 
     @ti.func

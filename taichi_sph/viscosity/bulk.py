@@ -13,6 +13,7 @@ wall, and the wall imposes a zero normal gradient of div v (the condition of a s
 tested on an acoustic wave between walls, free-slip and no-slip). It applies at every wall, free-slip too.
 With the model's form: kinematic (``physical.py``) lambda / rho_i -> lambda' = lambda / rho0, constant.
 """
+
 from dataclasses import dataclass, field
 from typing import Annotated as A
 from typing import Optional
@@ -25,15 +26,20 @@ from .physical import over_rho
 COMPLETES = "monaghan_gingold"  # the model it completes: viscosity: {model: monaghan_gingold, bulk: {...}}
 LABEL = "mg+bulk"
 SAMPLE = {"kappa": 0.05}
-ROW = Row("`kappa` or `lambda`", "Avalos et al. 2020: independent bulk viscosity kappa, `lambda = kappa - 2 mu / n`",
-          "kappa - 2 mu / n", "linear and angular momentum")
+ROW = Row(
+    "`kappa` or `lambda`",
+    "Avalos et al. 2020: independent bulk viscosity kappa, `lambda = kappa - 2 mu / n`",
+    "kappa - 2 mu / n",
+    "linear and angular momentum",
+)
 
 
 @dataclass
 class Params:
     kappa: A[Optional[float], "bulk viscosity (Pa s); give kappa or lambda"] = None
-    lam: A[Optional[float], "second viscosity (Pa s), lambda = kappa - 2 mu / n"] = \
-        field(default=None, metadata={"key": "lambda"})
+    lam: A[Optional[float], "second viscosity (Pa s), lambda = kappa - 2 mu / n"] = field(
+        default=None, metadata={"key": "lambda"}
+    )
 
     def second_viscosity(self, mu: float, dim: int) -> float:
         return self.lam if self.lam is not None else self.kappa - 2.0 * mu / dim

@@ -7,6 +7,7 @@ Central pair forces: linear and angular momentum conserved exactly. form: kinema
 mu / rho_a -> nu. (The seed slide's extra factor 2 and minus sign are typos: the constant K above is the one the
 continuum-limit test proves.)
 """
+
 import taichi as ti
 
 from .base import Row, Term
@@ -15,10 +16,15 @@ from .physical import ShearViscosity as Params
 from .physical import check_shear as check  # noqa: F401 (the contract, base.py)
 from .physical import over_rho, shear_effective
 
-ROW = Row("`nu` or `mu`, optional `bulk`", "Monaghan-Gingold 1983 with K = 2 (n + 2): "
-          "`mu lap(v) + 2 mu grad(div v)`; K is the continuum value, which a lattice at h = 2 dx misses (its moments "
-          "sum_b V_b x^4 F / r^2 and sum_b V_b x^2 y^2 F / r^2 are off 3/4 and 1/4 unequally, so no scalar K fixes "
-          "it): use h >= 3 dx", "mu", "linear and angular momentum")
+ROW = Row(
+    "`nu` or `mu`, optional `bulk`",
+    "Monaghan-Gingold 1983 with K = 2 (n + 2): "
+    "`mu lap(v) + 2 mu grad(div v)`; K is the continuum value, which a lattice at h = 2 dx misses (its moments "
+    "sum_b V_b x^4 F / r^2 and sum_b V_b x^2 y^2 F / r^2 are off 3/4 and 1/4 unequally, so no scalar K fixes "
+    "it): use h >= 3 dx",
+    "mu",
+    "linear and angular momentum",
+)
 
 LAMBDA_OVER_MU = 1.0  # the second viscosity its continuum limit implies
 

@@ -6,6 +6,7 @@
 Continuum limit rho a = mu lap(v): behaves as a second viscosity lambda = -mu. Pair forces along v_ab, not
 r_ab: linear momentum is conserved, angular momentum is not.
 """
+
 from dataclasses import replace
 
 import taichi as ti
@@ -16,8 +17,12 @@ from .physical import ShearViscosity as Params
 from .physical import check_shear as check  # noqa: F401 (the contract, base.py)
 from .physical import over_rho, shear_effective
 
-ROW = Row("`nu` or `mu`", "Morris et al. 1997: `mu lap(v)`, the incompressible viscous term", "behaves as -mu",
-          "linear momentum only")
+ROW = Row(
+    "`nu` or `mu`",
+    "Morris et al. 1997: `mu lap(v)`, the incompressible viscous term",
+    "behaves as -mu",
+    "linear momentum only",
+)
 
 LAMBDA_OVER_MU = -1.0  # the second viscosity its continuum limit implies
 IRROTATIONAL_SHARE = 0.5  # mu int |grad v|^2 over the Newtonian 2 mu int D:D (base.Effective)

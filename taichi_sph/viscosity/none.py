@@ -1,4 +1,5 @@
 """No viscous term (inviscid)."""
+
 from dataclasses import dataclass
 
 from .base import Row

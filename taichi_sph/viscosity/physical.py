@@ -8,6 +8,7 @@ terms of div(2 mu D), which the kinematic equation rho Dv/Dt = rho nu lap(v) + .
 0.4-1 % residual in the channel's balance). Its pair forces then balance only where rho_a = rho_b: linear
 momentum is conserved to O(rho_a - rho_b) / rho, exactly at uniform density.
 """
+
 from dataclasses import dataclass, replace
 from typing import Annotated as A
 from typing import Literal, Optional
@@ -22,8 +23,9 @@ FORMS = ("dynamic", "kinematic")
 class ShearViscosity:
     nu: A[Optional[float], "kinematic shear viscosity (m^2/s); give nu or mu"] = None
     mu: A[Optional[float], "dynamic shear viscosity (Pa s), mu = rho0 nu"] = None
-    form: A[Literal[FORMS], "which is constant: mu (dynamic), or nu (kinematic: mu = rho nu at each particle)"] = \
+    form: A[Literal[FORMS], "which is constant: mu (dynamic), or nu (kinematic: mu = rho nu at each particle)"] = (
         "dynamic"
+    )
 
     def kinematic(self, rho0: float) -> float:
         return self.nu if self.nu is not None else self.mu / rho0
