@@ -52,39 +52,12 @@ class Solver:
         n = len(scene.pos)
         self.p = Particles(n, cfg.dim, dtype)
         self.kernel = SmoothingKernel(cfg.kernel.type, cfg.dim, cfg.h)
-        # with walls, fluid and wall particles are listed apart (each pair body runs over its own kind), and the
-        # force pass's scan runs apart from its bodies (neighbors.py)
-        walls = physics.has("walls")
-        self.grid = CellGrid(
-            n,
-            cfg.dim,
-            scene.lo,
-            scene.hi,
-            scene.periodic,
-            self.kernel.support,
-            SKIN * cfg.h,
-            cfg.dx if walls else 0.0,
-            dtype,
-            self.p.kind if walls else None,
-        )
+        self.grid = self._grid(cfg, scene, dtype)
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
-        self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
-        self.walls = self._walls(cfg) if walls else None
-        self.has_walls = walls
-        self.crossing = (
-            WallCrossing(self.p, physics.solids, physics.periodic, cfg.stop_if.wall_penetration * cfg.dx)
-            if walls
-            else None
-        )
-        self.density_terms = diffusion.terms(cfg, self.p)  # delta-SPH (diffusion/base.py)
         # sums and clocks: f64 where the backend has it, else f32 (compensated where they run over the whole run)
         has_f64 = backend.has_f64()
         self.real_sum = real = ti.f64 if has_f64 else ti.f32
-        self.forces = forces.terms(
-            forces.Context(
-                cfg, physics, self.p, self.kernel, self.grid, self.eos, self.walls, self.viscous, real, not has_f64
-            )
-        )
+        self._terms(cfg, real, not has_f64)
         self.timeline = StepClock(cfg, physics, self.grid.margin, dtype, real, not has_f64)
         self.relaxation = (
             Relaxation(cfg.relaxation.interior, ChannelForce(exact_flow(cfg)), self.p, self.eos, real, self.grid.wrap)
@@ -94,34 +67,12 @@ class Solver:
         self.has_relaxation = self.relaxation is not None
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self._ledger(real, not has_f64)
-        self.passes = Passes(
-            self.p,
-            self.grid,
-            self.kernel,
-            self.eos,
-            self.walls,
-            self.density_terms,
-            self.viscous,
-            self.forces,
-            self.timeline,
-            real,
-        )
+        self.passes = Passes(self.p, self.grid, self.kernel, self.eos, self.walls, self.density_terms, self.viscous,
+                             self.forces, self.timeline, real)  # fmt: skip
         self.movers = self.passes.movers
         self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
-        self.state = SavedState(
-            self.p,
-            (
-                ("pos", self.p.pos),
-                ("vel", self.p.vel),
-                ("rho", self.p.rho),
-                ("mass", self.p.mass),
-                ("kind", self.p.kind),
-                ("acc", self.p.acc),
-                ("drho", self.p.drho),
-            )
-            + self.passes.carried,
-        )
+        self.state = SavedState(self.p, self._saved())
         self._kept_clock = None  # the clocks of the state kept on the device
         self.vorticity = Vorticity(self.p, self.grid, self.kernel)
         self.profile = None  # a dict of seconds per part of the step, when timing is wanted
@@ -133,6 +84,34 @@ class Solver:
         self.stop_at(0.0)
         self._rates()
         self.stop_at(1e30)  # no limit
+
+    def _grid(self, cfg, scene, dtype) -> CellGrid:
+        """With walls, fluid and wall particles are listed apart (each pair body runs over its own kind), and the
+        force pass's scan runs apart from its bodies (neighbors.py)."""
+        walls = self.physics.has("walls")
+        spacing, kind = (cfg.dx, self.p.kind) if walls else (0.0, None)
+        return CellGrid(len(scene.pos), cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support,
+                        SKIN * cfg.h, spacing, dtype, kind)  # fmt: skip
+
+    def _terms(self, cfg, real, compensated: bool) -> None:
+        """The viscous terms, the walls, the density terms and the force-pass terms of the case."""
+        physics, walls = self.physics, self.physics.has("walls")
+        self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
+        self.walls = self._walls(cfg) if walls else None
+        self.has_walls = walls
+        tolerance = cfg.stop_if.wall_penetration * cfg.dx
+        self.crossing = WallCrossing(self.p, physics.solids, physics.periodic, tolerance) if walls else None
+        self.density_terms = diffusion.terms(cfg, self.p)  # delta-SPH (diffusion/base.py)
+        context = forces.Context(cfg, physics, self.p, self.kernel, self.grid, self.eos, self.walls, self.viscous,
+                                 real, compensated)  # fmt: skip
+        self.forces = forces.terms(context)
+
+    def _saved(self) -> tuple:
+        """What a checkpoint holds, by name: the state, its rates and the terms' carried fields."""
+        p = self.p
+        own = (("pos", p.pos), ("vel", p.vel), ("rho", p.rho), ("mass", p.mass), ("kind", p.kind), ("acc", p.acc),
+               ("drho", p.drho))  # fmt: skip
+        return own + self.passes.carried
 
     def _walls(self, cfg):
         """The wall particles' pressure, and the dummy velocity the viscous terms see: no-slip, or free-slip where
