@@ -40,5 +40,6 @@ CHECKS = (check_periodic_span, check_relaxation_span, check_probes)
 
 
 def load(path, overrides=()) -> config.CaseConfig:
-    """``config.load`` with the preconditions above."""
-    return config.load(path, overrides, checks=CHECKS)
+    """The case at ``path`` (with ``--set`` overrides), validated and with the preconditions above: the one way a
+    case is loaded (``run``, ``view``, ``check``, the tools and the tests)."""
+    return config.parse(path, overrides, checks=CHECKS)

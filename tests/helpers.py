@@ -2,14 +2,14 @@
 
 import numpy as np
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.runner import run
 
 from conftest import CASES
 
 
 def run_case(name: str, tmp_path, *overrides):
-    cfg = config.load(CASES / f"{name}.yaml", list(overrides))
+    cfg = load_case(CASES / f"{name}.yaml", list(overrides))
     return run(cfg, tmp_path / name, echo=lambda *a: None)
 
 

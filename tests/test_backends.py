@@ -10,14 +10,15 @@ import sys
 import numpy as np
 import pytest
 
-from taichi_sph import backend, config
+from taichi_sph.case import load as load_case
+from taichi_sph import backend
 from taichi_sph.runner import make_solver
 
 from conftest import CASES, ROOT
 
 
 def run_steps(case, overrides, arch, steps):
-    cfg = config.load(CASES / f"{case}.yaml", overrides + [f"arch={arch}"])
+    cfg = load_case(CASES / f"{case}.yaml", overrides + [f"arch={arch}"])
     _, solver = make_solver(cfg)
     for _ in range(steps):
         solver.step()

@@ -6,6 +6,7 @@ import sys
 import pytest
 import yaml
 
+from taichi_sph.case import load as load_case
 from taichi_sph import case, config
 from taichi_sph.config import ConfigError
 from taichi_sph.viscosity import REGISTRY as VISCOSITY_MODELS
@@ -74,7 +75,7 @@ def test_bad_case_gives_one_clear_line(tmp_path, text, fragments):
     path = tmp_path / "case.yaml"
     path.write_text(text)
     with pytest.raises(ConfigError) as info:
-        config.load(path)
+        load_case(path)
     message = str(info.value)
     assert message.startswith(f"{path}") and "\n" not in message
     for fragment in fragments:
@@ -135,7 +136,7 @@ def test_a_binary_file_is_not_a_case(tmp_path):
     path = tmp_path / "case.yaml"
     path.write_bytes(bytes(range(128, 256)) * 8)
     with pytest.raises(ConfigError, match=r"case.yaml: not a YAML case file \(not UTF-8 text"):
-        config.load(path)
+        load_case(path)
 
 
 @pytest.mark.parametrize(
@@ -143,7 +144,7 @@ def test_a_binary_file_is_not_a_case(tmp_path):
 )
 def test_the_viscous_model_switches_from_the_command_line(model, sets):
     # dam_break.yaml is artificial viscosity with alpha: the new model starts from its own keys, not alpha
-    cfg = config.load(CASES / "dam_break.yaml", [f"viscosity.model={model}", *sets])
+    cfg = load_case(CASES / "dam_break.yaml", [f"viscosity.model={model}", *sets])
     assert cfg.viscosity.model == model
     for assignment in sets:
         key, value = assignment.split("=")
@@ -152,7 +153,7 @@ def test_the_viscous_model_switches_from_the_command_line(model, sets):
 
 def test_a_switched_model_asks_for_its_required_keys_by_name():
     with pytest.raises(ConfigError, match=r"give exactly one of nu \(m\^2/s\) or mu .*--set viscosity.model=morris"):
-        config.load(CASES / "dam_break.yaml", ["viscosity.model=morris"])
+        load_case(CASES / "dam_break.yaml", ["viscosity.model=morris"])
 
 
 def test_error_names_the_line_of_the_key(tmp_path):
@@ -160,7 +161,7 @@ def test_error_names_the_line_of_the_key(tmp_path):
     path.write_text(DAM.replace("time: {end: 0.5}", "time: {end: -0.5}"))
     line = 1 + DAM.splitlines().index("time: {end: 0.5}")
     with pytest.raises(ConfigError, match=rf"case.yaml:{line}: time.end: expected a positive number, got -0.5"):
-        config.load(path)
+        load_case(path)
 
 
 @pytest.mark.parametrize(

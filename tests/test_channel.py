@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.body_force import exact_flow
 from taichi_sph.output import read_csv
 from taichi_sph.runner import resume, run
@@ -46,7 +46,7 @@ def test_the_device_body_force_is_the_reference_flow(taichi_cpu):
 
     from taichi_sph.body_force import ChannelForce
 
-    flow = exact_flow(config.load(CHANNEL, ["params.sigma=4"]))
+    flow = exact_flow(load_case(CHANNEL, ["params.sigma=4"]))
     device = ChannelForce(flow)
     rng = np.random.default_rng(3)
     x = np.stack([rng.uniform(-1.2 * flow.x0, 1.2 * flow.x0, 50), rng.uniform(0.0, 2 * flow.L, 50)], axis=1)
@@ -69,7 +69,7 @@ def test_the_device_body_force_is_the_reference_flow(taichi_cpu):
 
 
 def test_the_channel_lattice_spaces_equal_masses_as_one_over_rho():
-    cfg = config.load(CHANNEL, ["params.sigma=4"])
+    cfg = load_case(CHANNEL, ["params.sigma=4"])
     scene, flow = build(cfg), exact_flow(cfg)
     assert np.ptp(scene.mass) == 0.0
     np.testing.assert_allclose(scene.rho, flow.density(scene.pos[:, 0]), rtol=1e-12)
@@ -114,7 +114,7 @@ def test_the_body_force_work_closes_the_energy_budget(tmp_path):
 
 
 def test_a_resumed_channel_run_matches_the_uninterrupted_one(tmp_path):
-    cfg = config.load(CHANNEL, QUICK + ["time.end=0.2", "output.snapshot_interval=0.1"])
+    cfg = load_case(CHANNEL, QUICK + ["time.end=0.2", "output.snapshot_interval=0.1"])
     quiet = dict(echo=lambda *a: None)
     run(cfg, tmp_path / "whole", **quiet)
     run(cfg, tmp_path / "part", max_steps=31, **quiet)

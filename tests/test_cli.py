@@ -5,7 +5,7 @@ import sys
 
 import yaml
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.output import read_csv
 
 from conftest import CASES, ROOT
@@ -67,7 +67,7 @@ def test_list_shows_the_cases():
     lines = {line.split()[0]: line for line in res.stdout.splitlines() if line.strip()}
     for path in CASES.glob("*.yaml"):
         assert "INVALID" not in lines[path.stem]  # every shipped case loads
-        assert f"-D  viscosity {config.load(path).viscosity.model}" in lines[path.stem]
+        assert f"-D  viscosity {load_case(path).viscosity.model}" in lines[path.stem]
 
 
 def test_bad_input_is_one_clear_line(tmp_path):
@@ -85,7 +85,7 @@ def test_the_eta_leaves_out_the_start_up():
     from taichi_sph.runner import _progress
     from taichi_sph.clock import Clock
 
-    cfg = config.load(CASES / "dam_break.yaml")  # time.end = 0.5
+    cfg = load_case(CASES / "dam_break.yaml")  # time.end = 0.5
     clock = Clock(t=0.2, reached=False, steps=200, dt=1e-3, dt_limit="cfl", dt0=1e-3)
     assert "ETA" not in _progress(clock, cfg, 7032, 30.0, 200, None, 30.0)  # no pace measured yet
     # 25 s of compiling and a first batch to t = 0.1, then 5 s to t = 0.2: 0.3 s of simulated time left take 15 s

@@ -2,6 +2,7 @@
 
 import pytest
 
+from taichi_sph.case import load as load_case
 from taichi_sph import config
 from taichi_sph.config import ConfigError
 
@@ -20,19 +21,19 @@ def error_of(raw) -> str:
 
 def test_every_shipped_case_loads():
     for path in sorted(CASES.glob("*.yaml")):
-        cfg = config.load(path)
+        cfg = load_case(path)
         assert cfg.name == path.stem
 
 
 def test_params_expressions_and_overrides():
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a=0.0572", "time.end=0.1", "viscosity.alpha=0.01"])
+    cfg = load_case(CASES / "dam_break.yaml", ["params.a=0.0572", "time.end=0.1", "viscosity.alpha=0.01"])
     assert cfg.geometry.tank.hi == pytest.approx([4 * 0.0572, 4 * 0.0572])
     assert cfg.dx == pytest.approx(0.0572 / cfg.params["a_over_dx"])
     assert cfg.time.end == 0.1 and cfg.viscosity.params.alpha == 0.01
 
 
 def test_resolved_config_round_trips():
-    cfg = config.load(CASES / "dam_break.yaml")
+    cfg = load_case(CASES / "dam_break.yaml")
     again = config.from_raw(config.to_dict(cfg))
     assert again == cfg
 
@@ -96,9 +97,9 @@ def test_the_docs_tables_are_generated_from_the_config_types_and_registries():
 
 
 def test_extends_merges_over_the_base_case():
-    cfg = config.load(CASES / "stress_dam_break_mg.yaml")
+    cfg = load_case(CASES / "stress_dam_break_mg.yaml")
     assert cfg.viscosity.model == "monaghan_gingold" and cfg.viscosity.params.nu == 1e-6  # replaced, not merged
-    base = config.load(CASES / "stress_dam_break_alpha.yaml")
+    base = load_case(CASES / "stress_dam_break_alpha.yaml")
     assert cfg.geometry.tank.hi == base.geometry.tank.hi and not cfg.geometry.tank.open_top  # merged key by key
-    assert cfg.kernel == config.load(CASES / "dam_break.yaml").kernel  # inherited through two levels
+    assert cfg.kernel == load_case(CASES / "dam_break.yaml").kernel  # inherited through two levels
     assert cfg.time.end == pytest.approx(8 / (9.81 / cfg.params["a"]) ** 0.5)  # t sqrt(g/a) = 8

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import taichi as ti
 
+from taichi_sph.case import load as load_case
 from taichi_sph import config, diffusion
 from taichi_sph.diffusion.base import Row, Term
 from taichi_sph.runner import make_solver
@@ -48,18 +49,18 @@ def toys(monkeypatch):
 
 
 def test_a_registered_term_is_checked_and_listed(toys):
-    assert config.load(CASES / "dam_break.yaml", ["density_diffusion.type=toy"]).density_diffusion.type == "toy"
+    assert load_case(CASES / "dam_break.yaml", ["density_diffusion.type=toy"]).density_diffusion.type == "toy"
     with pytest.raises(
         config.ConfigError,
         match=r"density_diffusion.type: expected one of 'none', 'molteni', "
         r"'antuono', 'toy', 'doubled', got 'tyo' \(did you mean 'toy'\?\)",
     ):
-        config.load(CASES / "dam_break.yaml", ["density_diffusion.type=tyo"])
+        load_case(CASES / "dam_break.yaml", ["density_diffusion.type=tyo"])
     assert "| `toy` | a toy | this test |" in diffusion.table()
 
 
 def steps(kind, n=30):
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=12", f"density_diffusion.type={kind}"])
+    cfg = load_case(CASES / "dam_break.yaml", ["params.a_over_dx=12", f"density_diffusion.type={kind}"])
     _, solver = make_solver(cfg)
     for _ in range(n):
         solver.step()

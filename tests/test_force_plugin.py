@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import taichi as ti
 
+from taichi_sph.case import load as load_case
 from taichi_sph import config, forces
 from taichi_sph.forces.base import Row, Term
 from taichi_sph.runner import make_solver
@@ -74,18 +75,18 @@ def toys(monkeypatch):
 
 
 def test_a_registered_pressure_form_is_checked_and_listed(toys):
-    assert config.load(CASES / "dam_break.yaml", ["pressure_gradient=toy"]).pressure_gradient == "toy"
+    assert load_case(CASES / "dam_break.yaml", ["pressure_gradient=toy"]).pressure_gradient == "toy"
     with pytest.raises(
         config.ConfigError,
         match=r"pressure_gradient: expected one of 'symmetric', 'conjugate', "
         r"'toy', 'doubled', got 'tyo' \(did you mean 'toy'\?\)",
     ):
-        config.load(CASES / "dam_break.yaml", ["pressure_gradient=tyo"])
+        load_case(CASES / "dam_break.yaml", ["pressure_gradient=tyo"])
     assert "| `toy` | a toy | this test |" in forces.pressure_table()
 
 
 def steps(case, sets, n=30):
-    _, solver = make_solver(config.load(CASES / case, sets))
+    _, solver = make_solver(load_case(CASES / case, sets))
     for _ in range(n):
         solver.step()
     return solver.checkpoint(), solver.diagnostics()

@@ -3,6 +3,7 @@ at the diagnostics rows or at a rate of their own, and the residual dam-break co
 
 import numpy as np
 
+from taichi_sph.case import load as load_case
 from taichi_sph.output import read_csv
 
 from helpers import run_case
@@ -64,11 +65,10 @@ def test_residual_column_at_the_back_wall_follows_martin_moyce_with_free_slip_wa
 
 
 def test_gauges_resume_where_they_stopped(tmp_path):
-    from taichi_sph import config
     from taichi_sph.runner import resume, run
     from conftest import CASES
 
-    cfg = config.load(
+    cfg = load_case(
         CASES / "hydrostatic_tank.yaml",
         [
             "time.end=0.1",

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.particles import FLUID
 from taichi_sph.output import read_csv
 
@@ -13,7 +13,7 @@ from helpers import final_state, run_case
 
 
 def test_tank_at_rest_stays_hydrostatic(tmp_path):
-    cfg = config.load(CASES / "hydrostatic_tank.yaml")
+    cfg = load_case(CASES / "hydrostatic_tank.yaml")
     H, g = cfg.params["H"], cfg.params["g"]
     result = run_case("hydrostatic_tank", tmp_path, "output.frame_interval=null")
     assert result.metrics["t_end"] >= 2.0

@@ -3,7 +3,7 @@ a field made after a kernel launch goes into a tree of its own, and pair loops r
 
 import pytest
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.fields import reachable_fields
 from taichi_sph.runner import make_solver
 
@@ -21,7 +21,7 @@ from conftest import CASES
     ],
 )
 def test_solver_fields_share_the_first_snode_tree(case, overrides):
-    _, solver = make_solver(config.load(CASES / f"{case}.yaml", overrides))
+    _, solver = make_solver(load_case(CASES / f"{case}.yaml", overrides))
     trees = {name: field.snode.ptr.get_snode_tree_id() for name, field in reachable_fields(solver)}
     assert len(trees) > 15
     assert {name for name, tree in trees.items() if tree != 0} == set()

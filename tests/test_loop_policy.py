@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import taichi as ti
 
-from taichi_sph import backend, config, diffusion
+from taichi_sph.case import load as load_case
+from taichi_sph import backend, diffusion
 from taichi_sph.diffusion.base import Row, Term
 from taichi_sph.runner import make_solver
 
@@ -19,7 +20,7 @@ from conftest import CASES
 
 def solver_of(case, sets, branchless, monkeypatch):
     monkeypatch.setattr(backend, "POLICY", backend.LoopPolicy(branchless=branchless))
-    return make_solver(config.load(CASES / case, ["precision=f64"] + sets))[1]
+    return make_solver(load_case(CASES / case, ["precision=f64"] + sets))[1]
 
 
 def agree(case, sets, monkeypatch, steps=20):

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.output import read_csv
 from taichi_sph.runner import init_taichi, make_solver
 from taichi_sph.scene import build
@@ -27,7 +27,7 @@ def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
         "shifting.type=none",
         "viscosity={model: artificial, alpha: 8 * (U * L / Re) / (h_over_dx * L / nx * 10 * U)}",
     ]
-    cfg = config.load(CASES / "taylor_green.yaml", overrides)
+    cfg = load_case(CASES / "taylor_green.yaml", overrides)
     result = run_case("taylor_green", tmp_path, *overrides)
     diag = read_csv(result.folder / "diagnostics.csv")
     nu = result.metrics["nu"]
@@ -42,7 +42,7 @@ def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
 
 
 def test_scene_pays_only_for_its_features():
-    cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=20"])
+    cfg = load_case(CASES / "taylor_green.yaml", ["params.nx=20"])
     _, solver = make_solver(cfg)
     assert solver.walls is None and solver.density_terms == ()
     assert [type(term).__module__.rsplit(".", 1)[1] for term in solver.forces] == [
@@ -50,7 +50,7 @@ def test_scene_pays_only_for_its_features():
         "shifting",
         "viscous",
     ]  # no gravity
-    cfg = config.load(
+    cfg = load_case(
         CASES / "dam_break.yaml", ["params.a_over_dx=10", "density_diffusion.type=molteni", "walls.slip=free_slip"]
     )
     _, solver = make_solver(cfg)
@@ -58,7 +58,7 @@ def test_scene_pays_only_for_its_features():
     assert term.carried == () and not hasattr(term, "grad_rho")  # no renormalised gradient for Molteni-Colagrossi
     assert solver.walls.v_dummy is not None  # the artificial viscosity sees a free-slip wall's dummy velocity
     for model in ("morris", "none"):  # terms that do not interact with free-slip walls: no dummy velocity
-        cfg = config.load(
+        cfg = load_case(
             CASES / "dam_break.yaml",
             [
                 "params.a_over_dx=10",
@@ -94,7 +94,7 @@ def test_result_does_not_depend_on_particle_numbering():
     # round-off. With shifting the last sort of a step comes after the forces, so it must carry acc to the next
     # kick: at nx = 50 a shift moves a particle across a cell face within 40 steps, and without acc carried the
     # two runs differed by 1e-5 in position
-    cfg = config.load(CASES / "taylor_green.yaml", ["params.nx=50", "precision=f64"])
+    cfg = load_case(CASES / "taylor_green.yaml", ["params.nx=50", "precision=f64"])
     init_taichi(cfg)
     scene = build(cfg)
     flipped = copy.copy(scene)
@@ -123,7 +123,7 @@ def test_time_integration_is_second_order():
     runs = []
     for k in range(3):
         dt = 2e-3 / 2**k
-        cfg = config.load(
+        cfg = load_case(
             CASES / "taylor_green.yaml",
             [
                 "params.nx=20",

@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.output import read_csv
 from taichi_sph.runner import resume, run
 
@@ -18,7 +18,7 @@ QUICK = ["params.a_over_dx=12", "time.end=0.04", "output.frame_interval=0.01", "
 
 
 def test_interrupted_and_resumed_run_matches_the_uninterrupted_one(tmp_path):
-    cfg = config.load(CASES / "dam_break.yaml", QUICK)
+    cfg = load_case(CASES / "dam_break.yaml", QUICK)
     quiet = dict(echo=lambda *a: None)
     whole = run(cfg, tmp_path / "whole", **quiet)
     part = run(cfg, tmp_path / "part", max_steps=137, **quiet)
@@ -120,7 +120,7 @@ def test_a_killed_run_resumes_from_its_newest_readable_snapshot(tmp_path):
         t = read_csv(out / name)["t"]
         assert np.all(np.diff(t) > 0), name  # no row written twice, none going back in time
     assert len(t_rows) > 1 and read_csv(out / "diagnostics.csv")["t"][-1] == pytest.approx(0.3)
-    whole = run(config.load(CASES / "dam_break.yaml", sets), tmp_path / "whole", echo=lambda *a: None)
+    whole = run(load_case(CASES / "dam_break.yaml", sets), tmp_path / "whole", echo=lambda *a: None)
     a = np.load(whole.folder / "snapshots" / "final.npz")
     b = np.load(out / "snapshots" / "final.npz")
     for name in ("pos", "vel", "rho", "t", "steps"):

@@ -106,11 +106,11 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
 def test_a_model_switch_keeps_the_form_and_the_addons_of_the_case():
     """The viewer's m key: the next model at the same nu, in the case's form where the model has one, with the
     case's bulk term where the model takes it (MG), whatever models came between."""
-    from taichi_sph import config
+    from taichi_sph.case import load as load_case
     from taichi_sph.viewer import viscosity_at
     from conftest import CASES
 
-    case = config.load(CASES / "decelerating_channel.yaml")  # MG + bulk, kinematic
+    case = load_case(CASES / "decelerating_channel.yaml")  # MG + bulk, kinematic
     morris = viscosity_at(case, "morris", 0.02)
     assert morris.model == "morris" and morris.params.form == "kinematic" and morris.bulk is None
     assert viscosity_at(case, "artificial", 0.02).bulk is None

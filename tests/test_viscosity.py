@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.config import ConfigError
 from taichi_sph.runner import viscosity_line
 from taichi_sph.scene import build
@@ -85,12 +85,12 @@ def test_bulk_second_law_bound_is_kappa_nonnegative(kappa, sign):
 
 
 def test_stated_viscosities():
-    cfg = config.load(CASES / "dam_break.yaml", ["viscosity={model: monaghan_gingold, nu: 1.0e-6}"])
+    cfg = load_case(CASES / "dam_break.yaml", ["viscosity={model: monaghan_gingold, nu: 1.0e-6}"])
     line = viscosity_line(cfg, effective_of(cfg))
     assert "nu = 1e-06" in line and "lambda = 0.001 Pa s" in line  # MG: lambda = mu
-    cfg = config.load(CASES / "dam_break.yaml", ["viscosity={model: morris, mu: 0.001}"])
+    cfg = load_case(CASES / "dam_break.yaml", ["viscosity={model: morris, mu: 0.001}"])
     assert "lambda = -0.001 Pa s" in viscosity_line(cfg, effective_of(cfg))  # Morris behaves as lambda = -mu
-    cfg = config.load(CASES / "dam_break.yaml", ["viscosity={model: monaghan_gingold, mu: 0.001, bulk: {kappa: 0.01}}"])
+    cfg = load_case(CASES / "dam_break.yaml", ["viscosity={model: monaghan_gingold, mu: 0.001, bulk: {kappa: 0.01}}"])
     eff = effective_of(cfg)
     assert eff.kappa == pytest.approx(0.01) and eff.lam == pytest.approx(0.01 - 2 * 0.001 / 2)
 
@@ -113,4 +113,4 @@ def effective_of(cfg):
 )
 def test_viscosity_input_errors(viscosity, message):
     with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)").replace("^", r"\^")):
-        config.load(CASES / "dam_break.yaml", [f"viscosity={viscosity}"])
+        load_case(CASES / "dam_break.yaml", [f"viscosity={viscosity}"])

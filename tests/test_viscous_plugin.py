@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import taichi as ti
 
+from taichi_sph.case import load as load_case
 from taichi_sph import config, viscosity
 from taichi_sph.runner import run
 from taichi_sph.verify import convergence
@@ -59,10 +60,10 @@ def toy(monkeypatch):
 
 
 def test_a_registered_term_is_checked_and_listed(toy):
-    cfg = config.load(CASES / "poiseuille.yaml", ["viscosity={model: toy, nu: 1.0e-6}"])
+    cfg = load_case(CASES / "poiseuille.yaml", ["viscosity={model: toy, nu: 1.0e-6}"])
     assert cfg.viscosity.model == "toy" and cfg.viscosity.params.nu == 1e-6
     with pytest.raises(config.ConfigError, match=r"viscosity.nu: expected a number >= 0, got -1.0"):
-        config.load(CASES / "poiseuille.yaml", ["viscosity={model: toy, nu: -1.0}"])
+        load_case(CASES / "poiseuille.yaml", ["viscosity={model: toy, nu: -1.0}"])
     assert "toy" in viscosity.samples() and "| `toy` | `nu` | a toy |" in viscosity.model_table()
 
 
@@ -75,7 +76,7 @@ def test_a_registered_term_runs_a_case_with_no_slip_walls_as_the_built_in_one(to
     sets = ["time.end=0.02", "output.frame_interval=null", "output.snapshot_interval=null"]
     runs = {
         model: run(
-            config.load(CASES / "poiseuille.yaml", sets + [f"viscosity={{model: {model}, nu: 1.0e-6}}"]),
+            load_case(CASES / "poiseuille.yaml", sets + [f"viscosity={{model: {model}, nu: 1.0e-6}}"]),
             tmp_path / model,
             echo=lambda *a: None,
         )

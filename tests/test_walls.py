@@ -4,7 +4,7 @@ free-surface flow off the walls and its energy in the budget."""
 import numpy as np
 import pytest
 
-from taichi_sph import config
+from taichi_sph.case import load as load_case
 from taichi_sph.output import read_csv
 from taichi_sph.particles import FLUID
 from taichi_sph.runner import SimulationError, make_solver
@@ -19,7 +19,7 @@ def run_phase(solver, func):
 
 
 def test_depth_inside_wall_material():
-    cfg = config.load(CASES / "hydrostatic_tank.yaml", ["params.H_over_dx=10"])
+    cfg = load_case(CASES / "hydrostatic_tank.yaml", ["params.H_over_dx=10"])
     _, solver = make_solver(cfg)
     H, dx = cfg.params["H"], cfg.dx
     pad = 4 * dx  # Wendland C2 at h = 2 dx: four wall rows
@@ -72,7 +72,7 @@ def test_coincident_particles_give_finite_forces(case, partner):
     # tensile pairing in lone droplets brings two particles onto one point (seen in the long MG dam break):
     # MG's v_ab . r_ab / r^2 and the wall repulsion's r_ab / r must not turn that into NaN
     overrides = {"taylor_green": ["params.nx=20"], "dam_break": ["params.a_over_dx=10"]}[case]
-    cfg = config.load(CASES / f"{case}.yaml", overrides + ["viscosity={model: monaghan_gingold, nu: 1.0e-6}"])
+    cfg = load_case(CASES / f"{case}.yaml", overrides + ["viscosity={model: monaghan_gingold, nu: 1.0e-6}"])
     _, solver = make_solver(cfg)
     state = solver.arrays()
     pos = state["pos"].copy()
@@ -91,7 +91,7 @@ def test_coincident_particles_give_finite_forces(case, partner):
 )
 def test_non_finite_state_is_found_on_the_device(name, value, precision):
     # the check reads the exponent bits in the diagnostics kernel (fast-math code may assume NaN away)
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10", f"precision={precision}"])
+    cfg = load_case(CASES / "dam_break.yaml", ["params.a_over_dx=10", f"precision={precision}"])
     _, solver = make_solver(cfg)
     solver.diagnostics()
     assert solver.health() is None
@@ -105,7 +105,7 @@ def test_non_finite_state_is_found_on_the_device(name, value, precision):
 
 
 def test_particle_leaving_the_domain_is_found_on_the_device():
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
+    cfg = load_case(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
     _, solver = make_solver(cfg)
     state = solver.arrays()
     k = int(np.flatnonzero(state["kind"] == FLUID)[3])
@@ -145,7 +145,7 @@ def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, 
     from taichi_sph.resolved import resolve
     from taichi_sph.walls import WallNormals
 
-    cfg = config.load(CASES / f"{case}.yaml")
+    cfg = load_case(CASES / f"{case}.yaml")
     phys = resolve(cfg)
     lo, hi = np.min([b.lo for b in cfg.geometry.fluid], axis=0), np.max([b.hi for b in cfg.geometry.fluid], axis=0)
     x = lo + (hi - lo) * np.asarray(points, float)
@@ -166,7 +166,7 @@ def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, 
 def test_a_fluid_compressed_twice_over_stops_the_run_with_its_message(taichi_cpu):
     """The force pass keeps a particle's neighbours in a buffer of twice a lattice's; a denser crowd (a blow-up)
     is a health failure with its own message, not neighbours silently left out."""
-    cfg = config.load(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
+    cfg = load_case(CASES / "dam_break.yaml", ["params.a_over_dx=10"])
     _, solver = make_solver(cfg)
     assert solver.grid.buffered
     state = solver.checkpoint()

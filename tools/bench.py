@@ -36,7 +36,8 @@ import taichi as ti
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_sph import config, output  # noqa: E402
+from taichi_sph.case import load as load_case  # noqa: E402
+from taichi_sph import output  # noqa: E402
 from taichi_sph.backend import ARCHS  # noqa: E402
 from taichi_sph.fields import reachable_fields  # noqa: E402
 from taichi_sph.neighbors import SKIN, CellGrid  # noqa: E402
@@ -182,7 +183,7 @@ def timed(call, repeats: int):
 
 def bench(name: str, args):
     case, overrides = CASES[name]()
-    cfg = config.load(ROOT / "cases" / f"{case}.yaml", overrides + [f"arch={args.arch}"])
+    cfg = load_case(ROOT / "cases" / f"{case}.yaml", overrides + [f"arch={args.arch}"])
     start = time.perf_counter()
     scene, solver = make_solver(cfg)
     for _ in range(3):

@@ -17,8 +17,8 @@ from figures import main, save  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from taichi_sph.case import load as load_case  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
-from taichi_sph import config  # noqa: E402
 from taichi_sph.resolved import fluid_span  # noqa: E402
 from taichi_sph.references import (  # noqa: E402
     KOSHIZUKA_OKA_FRONT,
@@ -62,7 +62,7 @@ def plot(run: Path) -> Path:
 
 def residual_column(ax, run: Path, gauges, metrics) -> None:
     """Height gauges scored against Martin & Moyce's residual column: H / (n^2 a) against t sqrt(g / a)."""
-    cfg = config.load(run / "config.yaml")
+    cfg = load_case(run / "config.yaml")
     a, g = cfg.probes.front.a, float(np.linalg.norm(cfg.gravity))
     bottom, top = fluid_span(cfg, 1)
     column = top - bottom

@@ -17,14 +17,14 @@ sys.path.insert(0, str(ROOT / "tools"))
 from figures import main, save  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
-from taichi_sph import config  # noqa: E402
+from taichi_sph.case import load as load_case  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
 from taichi_sph.references import BUCHNER, IMPACT_WINDOW, buchner  # noqa: E402
 from taichi_sph.resolved import fluid_span  # noqa: E402
 
 
 def plot(run: Path) -> Path:
-    cfg = config.load(run / "config.yaml")
+    cfg = load_case(run / "config.yaml")
     metrics = json.loads((run / "metrics.json").read_text())
     gauges = [g for g in cfg.probes.pressure if g.reference is not None]
     bottom, top = fluid_span(cfg, 1)

@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_sph import config  # noqa: E402
+from taichi_sph.case import load as load_case  # noqa: E402
 from taichi_sph.runner import run  # noqa: E402
 
 SWEEPS = {  # case: (resolution param, default resolutions, error metric, nu expression, extra overrides)
@@ -44,14 +44,14 @@ def sweep(case: str, models, resolutions, out: Path):
     rows = []
     for model in models:
         for res in resolutions or default:
-            base = config.load(ROOT / "cases" / f"{case}.yaml", [f"params.{param}={res}"])
+            base = load_case(ROOT / "cases" / f"{case}.yaml", [f"params.{param}={res}"])
             visc = (
                 viscosity(model, nu, base.dim)
                 .replace("HDX", f"{base.kernel.h_over_dx}")
                 .replace("DX", f"{base.dx}")
                 .replace("C0", f"{base.fluid.c0}")
             )
-            cfg = config.load(
+            cfg = load_case(
                 ROOT / "cases" / f"{case}.yaml", [f"params.{param}={res}", visc, "output.frame_interval=null"] + extra
             )
             result = run(cfg, out / "runs" / f"{case}_{model}_{res}", overwrite=True, echo=lambda *a: None)

@@ -15,7 +15,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_sph import config  # noqa: E402
+from taichi_sph.case import load as load_case  # noqa: E402
 from taichi_sph.runner import SimulationError, run  # noqa: E402
 
 RUNS = [  # (case, variant label, overrides)
@@ -43,7 +43,7 @@ def main():
     for case, variant, overrides in RUNS:
         if args.only and case not in args.only:
             continue
-        cfg = config.load(ROOT / "cases" / f"{case}.yaml", overrides + ["output.frame_interval=null"])
+        cfg = load_case(ROOT / "cases" / f"{case}.yaml", overrides + ["output.frame_interval=null"])
         folder = Path(args.out) / f"{case}_{variant.replace(' ', '_').replace('/', '') or 'run'}"
         try:
             m = run(cfg, folder, overwrite=True, echo=lambda *a: None).metrics

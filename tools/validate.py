@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 
 from plot_front import plot as plot_front  # noqa: E402
 from plot_pressure import plot as plot_pressure  # noqa: E402
-from taichi_sph import config  # noqa: E402
+from taichi_sph.case import load as load_case  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
 from taichi_sph.references import BUCHNER, buchner, rise_time  # noqa: E402
 from taichi_sph.runner import run  # noqa: E402
@@ -206,7 +206,7 @@ _RUNS = {}  # (case, overrides) -> the run: rows that read one run share it
 
 def run_check(check: Check, full: bool, report: Path):
     overrides = (check.full if full else check.quick) + ["output.frame_interval=null"] * (check.case != "dam_break")
-    cfg = config.load(ROOT / "cases" / f"{check.case}.yaml", overrides)
+    cfg = load_case(ROOT / "cases" / f"{check.case}.yaml", overrides)
     key = (check.case, tuple(overrides))
     if key not in _RUNS:
         folder = report / "runs" / check.name.replace(" ", "_").replace("+", "_")

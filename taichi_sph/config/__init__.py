@@ -9,6 +9,6 @@ Numbers may be written as arithmetic on the case's ``params`` (``hi: ["4*a", "3*
 from .checks import validate  # noqa: F401
 from .convert import convert  # noqa: F401
 from .expressions import evaluate  # noqa: F401
-from .loading import apply_override, dump, from_raw, load, load_raw, to_dict  # noqa: F401
+from .loading import apply_override, dump, from_raw, load_raw, parse, to_dict  # noqa: F401
 from .reference import reference_markdown, reference_rows  # noqa: F401
 from .schema import CaseConfig, ConfigError  # noqa: F401

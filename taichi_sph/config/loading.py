@@ -117,11 +117,11 @@ def from_raw(raw: dict) -> CaseConfig:
     return cfg
 
 
-def load(path: str | Path, overrides: list[str] = (), checks=()) -> CaseConfig:
-    """A validated case. Errors read ``FILE:LINE: key.path: what is wrong (the value, what was expected)``.
-    A case may start from another: ``extends: other.yaml`` (relative to its folder), its own keys merged over.
-    ``checks``: more preconditions, functions of the config that raise ConfigError (``case.load`` adds those of
-    the physics behind the config)."""
+def parse(path: str | Path, overrides: list[str] = (), checks=()) -> CaseConfig:
+    """A validated config; ``case.load``, the one public loader, adds the preconditions of the physics behind it
+    (``checks``: functions of the config that raise ConfigError). Errors read ``FILE:LINE: key.path: what is wrong
+    (the value, what was expected)``. A case may start from another: ``extends: other.yaml`` (relative to its
+    folder), its own keys merged over."""
     raw, lines = _read(Path(path))
     raw = _extend(Path(path), raw)
     for assignment in overrides:
