@@ -115,10 +115,20 @@ def _tank_solid(cfg, layers: int) -> Solid:
     return Solid(tuple(lo), tuple(hi), tuple(tank.lo), tuple(tank.hi))
 
 
+def lattice_counts(lo, hi, dx: float) -> list:
+    """The points along each axis of the cell-centred lattice of the box [lo, hi]."""
+    return [max(1, int(round((b - a) / dx))) for a, b in zip(lo, hi)]
+
+
 def lattice_axes(lo, hi, dx: float) -> list:
     """The cell-centred lattice coordinates along each axis of the box [lo, hi]."""
-    counts = [max(1, int(round((b - a) / dx))) for a, b in zip(lo, hi)]
-    return [a + (np.arange(c) + 0.5) * dx for a, c in zip(lo, counts)]
+    return [a + (np.arange(c) + 0.5) * dx for a, c in zip(lo, lattice_counts(lo, hi, dx))]
+
+
+def lattice_ends(lo, hi, dx: float):
+    """The first and the last lattice coordinate along each axis (no lattice built: a huge box costs nothing)."""
+    counts = lattice_counts(lo, hi, dx)
+    return [a + 0.5 * dx for a in lo], [a + (c - 0.5) * dx for a, c in zip(lo, counts)]
 
 
 def _grid_box(cfg, solids, support: float):
@@ -132,9 +142,9 @@ def _grid_box(cfg, solids, support: float):
         (b.lo, list(b.hi[:1]) + [b.hi[1] + (abs(b.wave[0]) if b.wave else 0.0)] + list(b.hi[2:]))
         for b in cfg.geometry.fluid
     ] + [(s.lo, s.hi) for s in solids]
-    axes = [lattice_axes(a, b, cfg.dx) for a, b in boxes]
-    lo = np.array([min(ax[d][0] for ax in axes) for d in range(n)]) - support
-    hi = np.array([max(ax[d][-1] for ax in axes) for d in range(n)]) + support
+    ends = [lattice_ends(a, b, cfg.dx) for a, b in boxes]
+    lo = np.array([min(first[d] for first, _ in ends) for d in range(n)]) - support
+    hi = np.array([max(last[d] for _, last in ends) for d in range(n)]) + support
     tank = cfg.geometry.tank
     if tank is not None and tank.open_top:
         hi[1] += tank.hi[1] - tank.lo[1]

@@ -130,6 +130,7 @@ def test_time_integration_is_second_order():
                 "precision=f64",
                 "shifting.type=none",
                 "viscosity={model: none}",
+                "probes.taylor_green=false",  # its exact solution is the viscous one
                 "pressure_gradient=conjugate",
                 f"time.dt={dt}",
             ],

@@ -33,6 +33,8 @@ def validate(cfg: CaseConfig) -> None:
         raise ConfigError("geometry.fluid: the case has no fluid block")
     for k, block in enumerate(cfg.geometry.fluid):
         _box(block.lo, block.hi, n, f"geometry.fluid.{k}")
+        if block.wave is not None and (len(block.wave) != 2 or not block.wave[1] > 0):
+            raise ConfigError(f"geometry.fluid.{k}.wave: expected [amplitude, wavelength > 0] (m), got {block.wave}")
     if cfg.geometry.tank is not None:
         _box(cfg.geometry.tank.lo, cfg.geometry.tank.hi, n, "geometry.tank")
     for k, wall in enumerate(cfg.geometry.walls):

@@ -76,20 +76,32 @@ def convert(tp, value, path: str, names: dict[str, float]):
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise bad
+        if abs(value) > MAX_INT:
+            raise ConfigError(f"{path}: expected an integer of magnitude at most {MAX_INT}, got {value}")
         return value
     if tp is float:
         if isinstance(value, bool):
             raise bad
         if isinstance(value, (int, float)):
-            return float(value)
+            return _in_range(float(value), path)
         if isinstance(value, str):
-            return evaluate(value, names, path)
+            return _in_range(evaluate(value, names, path), path)
         raise bad
     if tp is str:
         if not isinstance(value, str):
             raise bad
         return value
     raise TypeError(f"no conversion for {tp}")
+
+
+MAX_NUMBER = 1e100  # a case's numbers, their squares and their products stay finite in f64
+MAX_INT = 2**31 - 1
+
+
+def _in_range(value: float, path: str) -> float:
+    if not abs(value) <= MAX_NUMBER:  # also NaN
+        raise ConfigError(f"{path}: expected a finite number of magnitude at most {MAX_NUMBER:g}, got {value}")
+    return value
 
 
 def as_dataclass(cls, value, path: str, names: dict[str, float]):

@@ -152,6 +152,12 @@ def _extend(path: Path, raw: dict, depth: int = 0) -> dict:
     if not isinstance(base, str) or depth > 8:
         raise ConfigError(f"{path}: extends: expected the file name of another case, got {base!r}")
     base_path = path.parent / base
+    try:
+        found = base_path.is_file()
+    except OSError as err:  # a name too long, say
+        raise ConfigError(f"{path}: extends: cannot read {base[:60]!r}: {err.strerror}") from None
+    if not found:
+        raise ConfigError(f"{path}: extends: no such case file {base!r} (next to it)")
     parent = _extend(base_path, _read(base_path)[0], depth + 1)
     return _merge(parent, raw)
 
