@@ -200,7 +200,7 @@ class Run:
         self.steps0 = clock.steps
         last_progress, every = self.wall0, cfg.output.diagnostics_every
         since = None  # (wall, t) after the first batch, which pays for compiling the output kernels: the ETA's base
-        self.error = None
+        self.error, self.write_fault = None, None
         first, t_stop = True, None
         try:
             while True:
@@ -241,12 +241,22 @@ class Run:
                     )
                 if since is None:
                     since = (now, clock.t)
+        except OSError as err:  # a full disk, say: stop after this step, as an interrupt does
+            self.write_fault = err
+            return "failed"
         finally:
             for sig, handler in handlers.items():
                 signal.signal(sig, handler)
+            self._close_outputs()
+
+    def _close_outputs(self) -> None:
+        """Flush diagnostics.csv and the frames still being written; a write fault is kept for ``finish``."""
+        try:
             self.diag.close()
             if self.renderer is not None:
                 self.renderer.flush()
+        except OSError as err:
+            self.write_fault = self.write_fault or err
 
     def _diagnose(self, state) -> None:
         solver = self.solver
@@ -285,11 +295,35 @@ class Run:
             self._checkpoint(f"snap_{self.snap_count - 1:05d}.npz")
 
     # ------------------------------------------------------------ end
+    def _stop_on_write_fault(self, clock):
+        """A write that failed (ENOSPC or any OSError): the state of this step saved if it can be, else the latest
+        snapshot a resume starts from named; one SimulationError that says what failed and how to go on."""
+        err = self.write_fault
+        what = f"writing {err.filename}" if err.filename else "writing the run's output"
+        try:
+            kept = f"state saved in {self._checkpoint('interrupted.npz')}"
+        except OSError:
+            latest = max(self.folder.glob("snapshots/*.npz"), key=lambda p: p.stat().st_mtime, default=None)
+            kept = f"the state could not be saved; a resume starts from {latest}" if latest else "no snapshot"
+        error = f"{what} failed: {err.strerror or err}"
+        metrics = {"case": self.cfg.name, "status": "failed", "error": error, "steps": clock.steps, "t_end": clock.t}
+        try:
+            output.write_metrics(self.folder / "metrics.json", metrics)
+        except OSError:
+            pass
+        raise SimulationError(
+            f"{error}; run stopped at t = {clock.t:.6g} (step {clock.steps}); {kept}; "
+            f"diagnostics kept in {self.folder / 'diagnostics.csv'} up to the last row written. Free space, then "
+            f"continue with: taichi-sph run --resume {self.folder}"
+        )
+
     def finish(self, status: str) -> RunResult:
         cfg, solver = self.cfg, self.solver
         wall = time.perf_counter() - self.wall0
         clock = solver.clock()
         steps = clock.steps - self.steps0
+        if self.write_fault is not None:
+            return self._stop_on_write_fault(clock)
         if status == "failed":
             state = solver.last_good()
             if state is not None:

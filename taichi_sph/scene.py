@@ -21,6 +21,7 @@ import numpy as np
 from .body_force import exact_flow
 from .config import CaseConfig, ConfigError
 from .eos import StateEquation
+from .neighbors import SKIN, cells_along
 from .particles import FLUID, WALL
 from .resolved import Solid, fluid_span, lattice_axes, resolve
 
@@ -102,9 +103,17 @@ def estimate_count(cfg: CaseConfig) -> int:
 
 
 def check_memory(cfg: CaseConfig) -> None:
-    """Stop before anything is allocated when the case cannot fit in the machine's memory."""
+    """Stop before anything is allocated when the case cannot fit in the machine's memory, or its neighbour grid
+    in a Taichi field (indexed by i32)."""
     count = estimate_count(cfg)
-    need = count * BYTES_PER_PARTICLE * cfg.dim * (2 if cfg.precision == "f64" else 1)
+    physics = resolve(cfg)
+    cells = math.prod(cells_along(b - a, physics.support, SKIN * cfg.h) for a, b in zip(physics.lo, physics.hi))
+    if 2 * cells >= 2**31:  # fluid and wall lists
+        raise ConfigError(
+            f"domain: the neighbour grid of the case's box would have {cells:.3g} cells, more than a Taichi field "
+            f"indexes (2^31 lists, two per cell): a smaller domain or a larger h"
+        )
+    need = count * BYTES_PER_PARTICLE * cfg.dim * (2 if cfg.precision == "f64" else 1) + 16 * cells
     available = _available_memory()
     if available is not None and need > 0.8 * available:
         raise ConfigError(

@@ -139,3 +139,77 @@ def test_a_write_that_fails_midway_leaves_the_old_file(tmp_path):
             raise RuntimeError("the machine died here")
     assert float(output.read_snapshot(path)["t"]) == 0.5  # the old snapshot, whole
     assert [p.name for p in path.parent.iterdir()] == [path.name]  # and no partial file left behind
+
+
+def full_disk_after(rows: int, monkeypatch):
+    """diagnostics.csv takes ``rows`` rows, then every write to the run folder fails as on a full disk (ENOSPC)."""
+    import errno
+
+    from taichi_sph import output
+
+    written = {"rows": 0}
+    write_row, write_snapshot = output.CsvLog.write, output.write_snapshot
+
+    def full(path):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    def row(self, values):
+        written["rows"] += self.path.name == "diagnostics.csv"
+        if written["rows"] > rows:
+            full(self.path)
+        write_row(self, values)
+
+    def snapshot(path, data):
+        if written["rows"] > rows:
+            full(path)
+        write_snapshot(path, data)
+
+    monkeypatch.setattr(output.CsvLog, "write", row)
+    monkeypatch.setattr(output, "write_snapshot", snapshot)
+
+
+def stopped_by_a_full_disk(cfg, folder, monkeypatch) -> str:
+    """The message of a run whose disk fills after six diagnostics rows (only the message outlives this call:
+    a traceback would hold the run's fields past the next ti.init)."""
+    from taichi_sph.runner import SimulationError
+
+    with monkeypatch.context() as faults:
+        full_disk_after(6, faults)
+        try:
+            run(cfg, folder, echo=lambda *a: None)
+        except SimulationError as err:
+            return str(err)
+    raise AssertionError("the run did not stop")
+
+
+def test_a_disk_that_fills_stops_the_run_with_one_message_and_it_resumes(tmp_path, monkeypatch):
+    cfg = load_case(CASES / "dam_break.yaml", QUICK)
+    quiet = dict(echo=lambda *a: None)
+    whole = run(cfg, tmp_path / "whole", **quiet)
+    message = stopped_by_a_full_disk(cfg, tmp_path / "part", monkeypatch)
+    assert "diagnostics.csv failed: No space left on device" in message and "taichi-sph run --resume" in message
+    assert "the state could not be saved; a resume starts from" in message and "snap_00000.npz" in message
+    assert len(read_csv(tmp_path / "part" / "diagnostics.csv")["t"]) == 6  # every row written before the fault
+    rest = resume(tmp_path / "part", **quiet)  # space is back
+    assert rest.metrics["status"] == "ok" and rest.metrics["steps"] == whole.metrics["steps"]
+    a, b = (np.load(tmp_path / folder / "snapshots" / "final.npz") for folder in ("whole", "part"))
+    for name in ("pos", "vel", "rho", "t"):
+        assert np.array_equal(a[name], b[name]), name
+
+
+def test_a_write_fault_exits_with_status_2(tmp_path):
+    folder = tmp_path / "run"
+    script = (
+        "import errno, sys\n"
+        "from taichi_sph import output\n"
+        "def full(self, row):\n"
+        "    raise OSError(errno.ENOSPC, 'No space left on device', str(self.path))\n"
+        "output.CsvLog.write = full\n"
+        "from taichi_sph.cli import main\n"
+        f"sys.exit(main(['run', '{CASES / 'dam_break.yaml'}', '--out', '{folder}', '--set', 'params.a_over_dx=8',"
+        " '--set', 'time.end=0.01']))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert done.returncode == 2, done.stderr
+    assert "Traceback" not in done.stderr and "No space left on device" in done.stderr
+    assert (folder / "snapshots" / "interrupted.npz").is_file()  # the snapshots still fit
