@@ -108,11 +108,6 @@ def check_memory(cfg: CaseConfig) -> None:
     count = estimate_count(cfg)
     physics = resolve(cfg)
     cells = math.prod(cells_along(b - a, physics.support, SKIN * cfg.h) for a, b in zip(physics.lo, physics.hi))
-    if 2 * cells >= 2**31:  # fluid and wall lists
-        raise ConfigError(
-            f"domain: the neighbour grid of the case's box would have {cells:.3g} cells, more than a Taichi field "
-            f"indexes (2^31 lists, two per cell): a smaller domain or a larger h"
-        )
     need = count * BYTES_PER_PARTICLE * cfg.dim * (2 if cfg.precision == "f64" else 1) + 16 * cells
     available = _available_memory()
     if available is not None and need > 0.8 * available:
@@ -120,6 +115,12 @@ def check_memory(cfg: CaseConfig) -> None:
             f"dx: at dx = {cfg.dx:g} the case has about {count:.3g} particles, about "
             f"{need / 2**30:.3g} GiB of memory; this machine has {available / 2**30:.3g} GiB "
             f"available (a larger dx, or a smaller geometry, fits)"
+        )
+    if 2 * cells >= 2**31:  # fluid and wall lists
+        key = "domain" if cfg.domain.lo is not None else "geometry"
+        raise ConfigError(
+            f"{key}: the neighbour grid of the case's box would have {cells:.3g} cells, more than a Taichi field "
+            f"indexes (2^31 lists, two per cell): a smaller box or a larger h"
         )
 
 

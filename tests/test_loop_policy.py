@@ -29,13 +29,13 @@ def agree(case, sets, monkeypatch, steps=20):
     for _ in range(steps):
         solver.step()
     state = solver.checkpoint()
-    got = []
-    for branchless in (True, False):
-        solver = solver_of(case, sets, branchless, monkeypatch)
-        solver.restore(state)
-        solver.rates()
-        got.append(solver.arrays()["drho"])
-    return np.abs(got[0] - got[1]).max() / np.abs(got[1]).max()
+    solver.rates()
+    branchless = solver.arrays()["drho"]
+    solver = solver_of(case, sets, False, monkeypatch)
+    solver.restore(state)
+    solver.rates()
+    branching = solver.arrays()["drho"]
+    return np.abs(branchless - branching).max() / np.abs(branching).max()
 
 
 TERMS = [name for name, module in diffusion.REGISTRY.items() if module.Model is not None]

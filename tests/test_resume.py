@@ -206,10 +206,52 @@ def test_a_write_fault_exits_with_status_2(tmp_path):
         "    raise OSError(errno.ENOSPC, 'No space left on device', str(self.path))\n"
         "output.CsvLog.write = full\n"
         "from taichi_sph.cli import main\n"
-        f"sys.exit(main(['run', '{CASES / 'dam_break.yaml'}', '--out', '{folder}', '--set', 'params.a_over_dx=8',"
+        f"sys.exit(main(['run', '{CASES / 'dam_break.yaml'}', '--out', '{folder}', '--set', 'params.a_over_dx=12',"
         " '--set', 'time.end=0.01']))\n"
     )
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert done.returncode == 2, done.stderr
     assert "Traceback" not in done.stderr and "No space left on device" in done.stderr
     assert (folder / "snapshots" / "interrupted.npz").is_file()  # the snapshots still fit
+
+
+def test_a_real_disk_that_fills_mid_run_stops_the_run_and_it_resumes(tmp_path):
+    """Where the tests run as root: the run writes to a 30 MB tmpfs, which this test fills while it runs."""
+    import os
+    import shutil
+
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = os.geteuid() == 0 and shutil.which("mount") is not None
+    mounted = mounted and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=30m", "tmpfs", str(disk)]).returncode == 0
+    if not mounted:
+        pytest.skip("needs root and a tmpfs mount")
+    try:
+        folder = disk / "run"
+        command = [sys.executable, "-m", "taichi_sph", "run", str(CASES / "dam_break.yaml"), "--out", str(folder)]
+        sets = ["params.a_over_dx=12", "time.end=0.3", "output.frame_interval=0.005"]
+        job = subprocess.Popen(command + [a for s in sets for a in ("--set", s)], cwd=ROOT, text=True,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)  # fmt: skip
+        deadline = time.time() + 240
+        while time.time() < deadline and job.poll() is None:
+            diagnostics = folder / "diagnostics.csv"
+            if diagnostics.is_file() and len(diagnostics.read_text().splitlines()) > 3:
+                break
+            time.sleep(0.2)
+        with open(disk / "filler", "wb") as filler:  # the disk fills
+            try:
+                while True:
+                    filler.write(b"\0" * 2**20)
+                    filler.flush()
+            except OSError:
+                pass
+        _, err = job.communicate(timeout=300)
+        assert job.returncode == 2, err
+        assert "No space left on device" in err and "--resume" in err and "Traceback" not in err
+        (disk / "filler").unlink()  # space is back
+        resumed = subprocess.run(command[:4] + ["--resume", str(folder), "--set", "time.end=0.06"], cwd=ROOT,
+                                 capture_output=True, text=True, timeout=300)  # fmt: skip
+        assert resumed.returncode == 0, resumed.stderr
+        assert (folder / "snapshots" / "final.npz").is_file()
+    finally:
+        subprocess.run(["umount", str(disk)])
