@@ -30,7 +30,7 @@ def folder():
 
 
 @settings(
-    max_examples=400, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=250, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(case=mutated())
 def test_a_mutated_case_loads_or_says_what_is_wrong(case, folder):

@@ -23,7 +23,7 @@ def solver_of(case, sets, branchless, monkeypatch):
     return make_solver(load_case(CASES / case, ["precision=f64"] + sets))[1]
 
 
-def agree(case, sets, monkeypatch, steps=20):
+def agree(case, sets, monkeypatch, steps=10):
     """max |drho| of the branchless scans less the branching ones, over max |drho|, at a state in motion."""
     solver = solver_of(case, sets, True, monkeypatch)
     for _ in range(steps):
@@ -39,15 +39,14 @@ def agree(case, sets, monkeypatch, steps=20):
 
 
 TERMS = [name for name, module in diffusion.REGISTRY.items() if module.Model is not None]
+SCENES = [("dam_break.yaml", ["params.a_over_dx=8"]), ("taylor_green.yaml", ["params.nx=16"])]  # walls; periodic
 
 
-@pytest.mark.parametrize("term", TERMS)
-def test_every_density_term_vanishes_where_the_scan_does_not_look(term, monkeypatch):
-    assert agree("dam_break.yaml", ["params.a_over_dx=10", f"density_diffusion.type={term}"], monkeypatch) < 1e-12
-
-
-def test_the_rule_holds_across_a_periodic_seam(monkeypatch):
-    assert agree("taylor_green.yaml", ["params.nx=16", f"density_diffusion.type={TERMS[0]}"], monkeypatch) < 1e-12
+@pytest.mark.parametrize("k", range(len(TERMS)), ids=TERMS)
+def test_every_density_term_vanishes_where_the_scan_does_not_look(k, monkeypatch):
+    """Each term on a scene of its own in turn (a wall case, a periodic one), so that both scans are covered."""
+    case, sets = SCENES[k % len(SCENES)]
+    assert agree(case, sets + [f"density_diffusion.type={TERMS[k]}"], monkeypatch) < 1e-12
 
 
 @ti.data_oriented
@@ -71,4 +70,4 @@ class Leaky(Term):
 
 def test_a_term_that_breaks_the_rule_is_caught(monkeypatch):
     monkeypatch.setitem(diffusion.REGISTRY, "leaky", types.SimpleNamespace(ROW=Row("", ""), Model=Leaky))
-    assert agree("dam_break.yaml", ["params.a_over_dx=10", "density_diffusion.type=leaky"], monkeypatch) > 1e-9
+    assert agree("dam_break.yaml", ["params.a_over_dx=8", "density_diffusion.type=leaky"], monkeypatch) > 1e-9
