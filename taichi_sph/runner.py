@@ -303,7 +303,7 @@ class Run:
         try:
             kept = f"state saved in {self._checkpoint('interrupted.npz')}"
         except OSError:
-            latest = max(self.folder.glob("snapshots/*.npz"), key=lambda p: p.stat().st_mtime, default=None)
+            latest = latest_snapshot(self.folder)
             kept = f"the state could not be saved; a resume starts from {latest}" if latest else "no snapshot"
         error = f"{what} failed: {err.strerror or err}"
         metrics = {"case": self.cfg.name, "status": "failed", "error": error, "steps": clock.steps, "t_end": clock.t}
@@ -394,23 +394,30 @@ def _output_bytes(cfg) -> float:
     return snaps * 2 * n * 50 * cfg.dim + frames * 2e5
 
 
+def latest_snapshot(folder: Path, echo=None) -> Path | None:
+    """The readable snapshot of a run folder with the most steps: the one a resume starts from."""
+    latest = None
+    for path in sorted(folder.glob("snapshots/*.npz")):
+        data = output.read_snapshot(path)
+        if data is None:
+            if echo is not None:
+                echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
+        elif "acc" in data and "steps" in data and (latest is None or int(data["steps"]) > latest[0]):
+            latest = (int(data["steps"]), path)
+    return None if latest is None else latest[1]
+
+
 def resume(folder: Path, overrides=(), echo=print, max_steps: int | None = None) -> RunResult:
     """Continue a run from its latest snapshot, writing on into the same folder."""
     folder = Path(folder)
     if not (folder / "config.yaml").is_file():
         raise config_mod.ConfigError(f"--resume {folder}: not a run folder (no config.yaml)")
     cfg = case.load(folder / "config.yaml", list(overrides))
-    latest = None
-    for path in sorted(folder.glob("snapshots/*.npz")):
-        data = output.read_snapshot(path)
-        if data is None:
-            echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
-        elif "acc" in data and "steps" in data and (latest is None or int(data["steps"]) > latest[0]):
-            latest = (int(data["steps"]), path)
+    latest = latest_snapshot(folder, echo)
     if latest is None:
         raise config_mod.ConfigError(f"--resume {folder}: no readable snapshot to continue from")
     init_taichi(cfg)
-    job = Run(cfg, folder, echo, resume_from=latest[1])
+    job = Run(cfg, folder, echo, resume_from=latest)
     return job.finish(job.loop(max_steps))
 
 

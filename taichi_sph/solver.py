@@ -56,7 +56,7 @@ class Solver:
         self.eos = StateEquation(cfg.fluid.rho0, cfg.fluid.c0, cfg.fluid.p_b)
         # sums and clocks: f64 where the backend has it, else f32 (compensated where they run over the whole run)
         has_f64 = backend.has_f64()
-        self.real_sum = real = ti.f64 if has_f64 else ti.f32
+        real = ti.f64 if has_f64 else ti.f32
         self._terms(cfg, real, not has_f64)
         self.timeline = StepClock(cfg, physics, self.grid.margin, dtype, real, not has_f64)
         self.relaxation = (

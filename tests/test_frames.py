@@ -10,18 +10,13 @@ from helpers import run_case
 from png import read_png
 
 
+SMALL = ["params.a_over_dx=10", "time.end=0.02", "output.frame_interval=0.01", "output.image_size=[320, 240]"]
+
+
 @pytest.mark.parametrize("renderer", ["ggui", "gui"])
 def test_frames_are_valid_and_not_blank(tmp_path, renderer):
     try:
-        result = run_case(
-            "dam_break",
-            tmp_path,
-            "params.a_over_dx=10",
-            "time.end=0.02",
-            "output.frame_interval=0.01",
-            f"output.renderer={renderer}",
-            "output.image_size=[320, 240]",
-        )
+        result = run_case("dam_break", tmp_path, *SMALL, f"output.renderer={renderer}")
     except RuntimeError as err:
         if "Vulkan" in str(err) and not os.environ.get("CI"):  # CI installs Mesa's software Vulkan
             pytest.skip(f"no Vulkan driver here: {err}")
@@ -46,15 +41,7 @@ def test_frames_are_valid_and_not_blank(tmp_path, renderer):
 
 def test_frame_text_tells_the_time(tmp_path):
     """Two frames differ in the strip only where t is written (same field, same range)."""
-    result = run_case(
-        "dam_break",
-        tmp_path,
-        "params.a_over_dx=10",
-        "time.end=0.02",
-        "output.frame_interval=0.01",
-        "output.renderer=gui",
-        "output.image_size=[320, 240]",
-    )
+    result = run_case("dam_break", tmp_path, *SMALL, "output.renderer=gui")
     first, last = (read_png(p)[216:] for p in sorted((result.folder / "frames").glob("frame_*.png"))[::2])
     changed = np.any(first != last, axis=-1)
     assert changed[:, 240:].any() and not changed[:, :240].any()

@@ -232,10 +232,9 @@ def test_a_real_disk_that_fills_mid_run_stops_the_run_and_it_resumes(tmp_path):
         sets = ["params.a_over_dx=12", "time.end=0.3", "output.frame_interval=0.005"]
         job = subprocess.Popen(command + [a for s in sets for a in ("--set", s)], cwd=ROOT, text=True,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)  # fmt: skip
-        deadline = time.time() + 240
-        while time.time() < deadline and job.poll() is None:
+        for _ in range(1200):  # until the run has written rows (or has ended)
             diagnostics = folder / "diagnostics.csv"
-            if diagnostics.is_file() and len(diagnostics.read_text().splitlines()) > 3:
+            if job.poll() is not None or (diagnostics.is_file() and len(diagnostics.read_text().splitlines()) > 3):
                 break
             time.sleep(0.2)
         with open(disk / "filler", "wb") as filler:  # the disk fills

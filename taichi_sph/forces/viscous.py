@@ -55,14 +55,10 @@ class Model(Term):
     @ti.func
     def wall_pair(self, i, j, dr, r, f, acc: ti.template()):
         a_wall = dr * 0.0
-        if ti.static(self.no_slip):
+        if ti.static(self.no_slip or self.free_slip):
             vij = acc.v_i - self.walls.viscous_velocity(j)
             for k in ti.static(range(len(self.terms))):
-                a_wall += self.terms[k].wall_pair(i, j, dr, r, f, vij)
-        elif ti.static(self.free_slip):
-            vij = acc.v_i - self.walls.viscous_velocity(j)
-            for k in ti.static(range(len(self.terms))):
-                if ti.static(self.terms[k].at_free_slip_walls):
+                if ti.static(self.no_slip or self.terms[k].at_free_slip_walls):
                     a_wall += self.terms[k].wall_pair(i, j, dr, r, f, vij)
         acc.visc += a_wall
         if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
