@@ -1,4 +1,4 @@
-"""Command line: ``taichi-sph run | check | list``."""
+"""Command line: ``taichi-sph run | check | list | view | frames | verify | advise``."""
 
 import argparse
 import sys
@@ -59,6 +59,15 @@ def parser() -> argparse.ArgumentParser:
         type=float,
         help="amplitude A of rho = rho0 (1 + A sin(2 pi x)) (default: 0.1 for the kinematic forms, 0 else)",
     )
+    adv = sub.add_parser("advise", help="the viscous model and resolution that reach an error at the least wall time")
+    adv.add_argument("case", help="case file (YAML); a stock case uses its shipped curves")
+    adv.add_argument("--error", required=True, help="the error to reach, e.g. 1%% or 0.01 (the sweep's metric)")
+    adv.add_argument("--curves", help="a sweep CSV of tools/speed_vs_error.py (default: the stock case's)")
+    adv.add_argument(
+        "--calibrate", action="store_true", help="time the curve's cheapest point here and scale the wall times"
+    )
+    adv.add_argument("--run", action="store_true", help="run the choice and print its error and wall time")
+    adv.add_argument("--out", help="run folder for --run (default runs/<case name>_advised)")
     return ap
 
 
@@ -86,6 +95,8 @@ def main(argv=None) -> int:
             return 0
         if args.command == "run":
             return _run(args)
+        if args.command == "advise":
+            return _advise(args)
         return _check(_load(args))
     except (config.ConfigError, OutputError, BackendError) as err:
         print(f"taichi-sph: error: {err}", file=sys.stderr)
@@ -147,6 +158,60 @@ def _verify(args) -> int:
         "nu lap(v) + ...), periodic unit box"
     )
     print(format_table(rows))
+    return 0
+
+
+def _advise(args) -> int:
+    import tempfile
+
+    from . import advise
+    from .runner import run
+
+    target = advise.parse_error(args.error)
+    source = advise.curves_path(Path(args.case), Path(args.curves) if args.curves else None)
+    rows = advise.read_curves(source)
+    param, metric = rows[0]["param"], rows[0]["metric"]
+    print(f"curves: {source} ({len(rows)} runs; {rows[0].get('machine', 'machine not recorded')})")
+    aim = target / advise.MARGIN
+    choices = advise.candidates(rows, aim)
+    if not choices:
+        raise config.ConfigError(f"{metric} <= {100 * target:g} %: no curve reaches it within its measured range")
+    speed = 1.0
+    if args.calibrate:
+        best = choices[0]
+        curve = (best.model, best.h_over_dx, best.renormalised)
+        cheapest = min(
+            (r for r in rows if (r["model"], r["h_over_dx"], r["renormalised"]) == curve), key=lambda r: r["resolution"]
+        )
+        sets = advise.overrides(args.case, param, cheapest["resolution"], best.model, best.h_over_dx, best.renormalised)
+        with tempfile.TemporaryDirectory() as folder:
+            here = run(case.load(args.case, sets), Path(folder) / "run", echo=lambda *a: None).metrics
+        speed = here["wall_s"] / cheapest["wall_s"]
+        print(
+            f"calibration: {best.model} at {param} = {cheapest['resolution']} took {here['wall_s']:.3g} s here, "
+            f"{cheapest['wall_s']:.3g} s in the curves: wall times x {speed:.3g}"
+        )
+        choices = advise.candidates(rows, aim, speed)
+    print(
+        f"to reach {metric} <= {100 * target:g} % (aiming at {100 * aim:.3g} %: one run scatters about the "
+        "curve), cheapest first:"
+    )
+    for line in advise.table(choices, param):
+        print("  " + line)
+    best = choices[0]
+    sets = advise.overrides(args.case, param, best.resolution, best.model, best.h_over_dx, best.renormalised)
+    print(
+        f"choice: {best.model} at {param} = {best.resolution} (h = {best.h_over_dx:g} dx): predicted {metric} "
+        f"{100 * best.error:.3g} %, wall {best.wall_s:.3g} s"
+    )
+    print(f"run it: {advise.command(args.case, sets)}")
+    if args.run:
+        cfg = case.load(args.case, sets)
+        metrics = run(cfg, args.out or Path("runs") / f"{cfg.name}_advised", echo=lambda *a: None).metrics
+        print(
+            f"ran: {metric} {100 * metrics[metric]:.3g} % (predicted {100 * best.error:.3g} %), wall "
+            f"{metrics['wall_s']:.3g} s (predicted {best.wall_s:.3g} s: x {metrics['wall_s'] / best.wall_s:.2f})"
+        )
     return 0
 
 

@@ -73,11 +73,23 @@ class SmoothingKernel:
         return -dr * self.F(r)
 
 
+def _radial_sum(kind: str, dim: int, weight) -> float:
+    """int_0^R F(r) weight(r) dr at h = 1 (midpoint rule)."""
+    kernel, steps = SmoothingKernel(kind, dim, 1.0), 4000
+    q = [(k + 0.5) * kernel.support / steps for k in range(steps)]
+    return sum(kernel.F(x) * weight(x) for x in q)
+
+
 @lru_cache
 def mean_distance(kind: str, dim: int) -> float:
     """<r> / h = int F r^(n+2) dr / int F r^(n+1) dr, the mean pair distance of a pair sum weighted by
-    r . grad W = -r^2 F (midpoint rule; Wendland C2: 2 (n + 2) / (n + 6), exactly h in 2-D)."""
-    kernel, steps = SmoothingKernel(kind, dim, 1.0), 4000
-    q = [(k + 0.5) * kernel.support / steps for k in range(steps)]
-    f = [kernel.F(x) for x in q]
-    return sum(a * x ** (dim + 2) for a, x in zip(f, q)) / sum(a * x ** (dim + 1) for a, x in zip(f, q))
+    r . grad W = -r^2 F (Wendland C2: 2 (n + 2) / (n + 6), exactly h in 2-D)."""
+    return _radial_sum(kind, dim, lambda q: q ** (dim + 2)) / _radial_sum(kind, dim, lambda q: q ** (dim + 1))
+
+
+@lru_cache
+def softened_share(kind: str, dim: int, xi2: float) -> float:
+    """int F r^(n+3) / (r^2 + xi^2) dr / int F r^(n+1) dr (xi in units of h): what softening 1 / r^2 to
+    1 / (r^2 + xi^2) leaves of a pair sum's continuum limit (Wendland C2, xi^2 = 0.01 h^2: 0.9837 in 2-D)."""
+    softened = _radial_sum(kind, dim, lambda q: q ** (dim + 3) / (q * q + xi2))
+    return softened / _radial_sum(kind, dim, lambda q: q ** (dim + 1))

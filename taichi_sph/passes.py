@@ -16,10 +16,12 @@ from .particles import FLUID
 
 @ti.data_oriented
 class Passes:
-    def __init__(self, particles, grid, kernel, eos, walls, density_terms, viscous, forces, timeline, real):
+    def __init__(self, particles, grid, kernel, eos, walls, density_terms, viscous, forces, timeline, real, norm):
         """walls: walls.AdamiWalls or None; density_terms, viscous, forces: the case's terms (diffusion/,
-        viscosity/, forces/); timeline: clock.StepClock (t^(n+1) of the force pass); real: the type of sums."""
-        self.p, self.grid, self.kernel, self.eos, self.walls = particles, grid, kernel, eos, walls
+        viscosity/, forces/); timeline: clock.StepClock (t^(n+1) of the force pass); real: the type of sums;
+        norm: the viscous terms' normalisation (viscosity/normalised.py) or None."""
+        self.p, self.grid, self.kernel, self.eos, self.walls, self.norm = particles, grid, kernel, eos, walls, norm
+        self.renormalised = norm is not None
         self.density_terms, self.viscous, self.forces = density_terms, viscous, forces
         self.timeline, self.real, self.has_walls = timeline, real, walls is not None
         self.diffusion_power = ti.field(real, ())  # sum_i m_i (p_i / rho_i^2) D_i: delta-SPH's power
@@ -32,6 +34,7 @@ class Passes:
         # v_i, rho_i: read once per particle, not per pair (LLVM vectorises the pair loops, and reads per pair
         # become gathers)
         sums = {k: v for term in self.density_terms for k, v in term.accumulator().items()}
+        sums.update(self.norm.accumulator() if self.norm is not None else {})
         self.Continuity = ti.types.struct(s=dtype, v_i=vector, rho_i=dtype, **sums)
         extra = {k: v for term in self.density_terms for k, v in term.force_accumulator().items()}
         extra.update({k: v for term in self.forces for k, v in term.accumulator().items()})
@@ -56,6 +59,8 @@ class Passes:
         velocity, stored in vel); returns F(r) V_j (grad_i W_ij V_j = -r_ij F V_j)."""
         vf = self.kernel.F(r) * self.p.mass[j] * self.p.inv_rho[j]
         acc.s -= vf * (acc.v_i - self.p.vel[j]).dot(dr)
+        if ti.static(self.renormalised):
+            self.norm.pair(vf, r, acc)
         return vf
 
     @ti.func
@@ -99,6 +104,8 @@ class Passes:
         self.p.drho[i] = rho_i * acc.s + d_i
         for k in ti.static(range(len(self.viscous))):
             self.viscous[k].continuity(i, acc.s)
+        if ti.static(self.renormalised):
+            self.norm.store(i, acc)
         return ti.cast(self.p.mass[i] * self.eos.pressure(rho_i) / rho_i**2 * d_i, self.real)
 
     @ti.func

@@ -18,7 +18,7 @@ from .solver import Solver
 from .solver import make as make_solver  # noqa: F401 (scene and solver of a case, on its backend)
 from .diffusion import REGISTRY as DIFFUSION_TERMS
 from .viscosity import REGISTRY as VISCOUS_MODELS
-from .viscosity import addons_of
+from .viscosity import addons_of, needed_h_over_dx
 from .visuals import color_values, renderer_for
 
 
@@ -83,7 +83,11 @@ def viscosity_line(cfg, eff) -> str:
     if re is not None:
         text += f"; Re = U L / nu = {re:.4g}"
     bound = getattr(VISCOUS_MODELS[cfg.viscosity.model], "bound", lambda params: "")(cfg.viscosity.params)
-    return text + (f" ({bound})" if bound else "")
+    text += f" ({bound})" if bound else ""
+    needed = needed_h_over_dx(cfg)
+    if needed is not None:
+        text += f"; h = {cfg.kernel.h_over_dx:g} dx: this term's pair sum is within 0.5 % of nu from h = {needed:g} dx"
+    return text
 
 
 def reynolds(cfg, eff):

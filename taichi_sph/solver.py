@@ -38,6 +38,7 @@ from .running import Running
 from .saved import SavedState
 from .scene import build
 from .slip import REGISTRY as WALL_CONDITIONS
+from .viscosity import normalised
 from .viscosity import terms as viscous_terms
 from .vorticity import Vorticity
 from .walls import AdamiWalls, WallCrossing, WallNormals
@@ -68,7 +69,7 @@ class Solver:
         self.domain = (np.asarray(scene.lo), np.asarray(scene.hi))
         self._ledger(real, not has_f64)
         self.passes = Passes(self.p, self.grid, self.kernel, self.eos, self.walls, self.density_terms, self.viscous,
-                             self.forces, self.timeline, real)  # fmt: skip
+                             self.forces, self.timeline, real, self.normalisation)  # fmt: skip
         self.movers = self.passes.movers
         self.rho_start = ti.field(dtype, n)  # rho^n, while rho holds rho^(n+1/2)
         # what a checkpoint holds, and a copy of it on the device (the last state that passed the health checks)
@@ -97,13 +98,14 @@ class Solver:
         """The viscous terms, the walls, the density terms and the force-pass terms of the case."""
         physics, walls = self.physics, self.physics.has("walls")
         self.viscous = viscous_terms(cfg, self.p)  # the model's term and its addons' (viscosity/base.py)
+        self.normalisation = normalised.make(cfg, self.p)  # where the model's keys ask for it
         self.walls = self._walls(cfg) if walls else None
         self.has_walls = walls
         tolerance = cfg.stop_if.wall_penetration * cfg.dx
         self.crossing = WallCrossing(self.p, physics.solids, physics.periodic, tolerance) if walls else None
         self.density_terms = diffusion.terms(cfg, self.p)  # delta-SPH (diffusion/base.py)
         context = forces.Context(cfg, physics, self.p, self.kernel, self.grid, self.eos, self.walls, self.viscous,
-                                 real, compensated)  # fmt: skip
+                                 real, compensated, self.normalisation)  # fmt: skip
         self.forces = forces.terms(context)
 
     def _saved(self) -> tuple:

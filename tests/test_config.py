@@ -80,6 +80,8 @@ def test_missing_required_key():
 def test_set_needs_key_value():
     with pytest.raises(ConfigError, match="expected KEY=VALUE"):
         config.apply_override({}, "time.end")
+    with pytest.raises(ConfigError, match=r"--set viscosity: the value '\{model: morris' is not valid YAML"):
+        config.apply_override({}, "viscosity={model: morris")
 
 
 def test_the_docs_tables_are_generated_from_the_config_types_and_registries():

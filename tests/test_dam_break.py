@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from taichi_sph.kernels import softened_share
 from taichi_sph.output import read_csv
 from taichi_sph.references import front_reference
 
@@ -23,8 +24,8 @@ def test_front_at_T2_within_10_percent_of_martin_moyce(tmp_path):
     assert abs(z_sim - z_ref) < 0.10 * z_ref
     metrics = json.loads((result.folder / "metrics.json").read_text())
     assert metrics["front_error_mean"] < 0.10  # over T <= 2.2 (measured 0.056)
-    alpha, c0, a = 0.02, 25.0, 0.146  # dam_break.yaml: nu = alpha h c0 / (2 (n + 2)), Re = sqrt(4 g a) a / nu
-    assert metrics["nu"] == pytest.approx(alpha * metrics["h"] * c0 / 8)
+    alpha, c0, a = 0.02, 25.0, 0.146  # dam_break.yaml: nu = s alpha h c0 / (2 (n + 2)), Re = sqrt(4 g a) a / nu
+    assert metrics["nu"] == pytest.approx(softened_share("wendland_c2", 2, 0.01) * alpha * metrics["h"] * c0 / 8)
     assert metrics["Re"] == pytest.approx(np.sqrt(4 * 9.81 * a) * a / metrics["nu"])
 
 

@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from taichi_sph.case import load as load_case
+from taichi_sph.kernels import softened_share
 from taichi_sph.output import read_csv
 from taichi_sph.runner import init_taichi, make_solver
 from taichi_sph.scene import build
@@ -13,6 +14,9 @@ from taichi_sph.solver import Solver
 
 from conftest import CASES
 from helpers import final_state, run_case
+
+
+SHARE = softened_share("wendland_c2", 2, 0.01)  # what the artificial viscosity's softening leaves of its nu
 
 
 def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
@@ -25,13 +29,13 @@ def test_taylor_green_decays_at_the_equivalent_viscosity(tmp_path):
         "output.snapshot_interval=null",
         "output.diagnostics_every=5",
         "shifting.type=none",
-        "viscosity={model: artificial, alpha: 8 * (U * L / Re) / (h_over_dx * L / nx * 10 * U)}",
+        f"viscosity={{model: artificial, alpha: 8 * (U * L / Re) / ({SHARE!r} * h_over_dx * L / nx * 10 * U)}}",
     ]
     cfg = load_case(CASES / "taylor_green.yaml", overrides)
     result = run_case("taylor_green", tmp_path, *overrides)
     diag = read_csv(result.folder / "diagnostics.csv")
     nu = result.metrics["nu"]
-    assert math.isclose(nu, 0.01, rel_tol=1e-9)  # alpha is set so that alpha h c0 / 8 = U L / Re
+    assert math.isclose(nu, 0.01, rel_tol=1e-9)  # alpha is set so that s alpha h c0 / 8 = U L / Re
     k = 2 * math.pi / cfg.params["L"]
     # kinetic energy ~ exp(-4 nu k^2 t): fitted rate within 5% (measured: 2.9% at nx = 30, 1.2% at nx = 20)
     rate = -np.polyfit(diag["t"], np.log(diag["kinetic"]), 1)[0]

@@ -7,20 +7,21 @@ from taichi_sph.case import load as load_case
 from taichi_sph.config import ConfigError
 from taichi_sph.runner import viscosity_line
 from taichi_sph.scene import build
-from taichi_sph.verify import convergence, periodic_case, viscous_acceleration
+from taichi_sph.verify import convergence, periodic_case, viscous_acceleration, wave_field
 from taichi_sph.viscosity import samples
 
 from conftest import CASES
 
 MODELS = samples()  # every viscous term of the registry
 
-CONVERGING = ["morris", "monaghan_gingold", "mg+bulk", "riemann"]
+CONVERGING = ["morris", "monaghan_gingold", "mg+bulk", "riemann", "artificial"]
 KINEMATIC = [name for name in MODELS if name.endswith("/kinematic")]  # on a density wave of 10 % (verify.py)
 
 
 @pytest.mark.parametrize("name", CONVERGING + KINEMATIC)
 def test_continuum_limit_2d_second_order(name):
-    # regular periodic lattice, h = 4 dx; measured orders 1.9-2.0 (nx 32 -> 64 -> 128), errors 2-5 % at nx = 64;
+    # regular periodic lattice, h = 4 dx; measured orders 1.9-2.0 (nx 32 -> 64 -> 128), errors 2-5 % at nx = 64
+    # (the artificial viscosity at nu = s alpha h c0 / (2 (n + 2)): 2.3 %, order 1.93; it stalled 1.6 % off without s);
     # the kinematic forms against nu lap(v) + (nu + lambda') grad(div v) on the density wave: the same errors
     (_, _, _, _, _, coarse, _), (_, _, _, _, _, fine, order) = convergence(name, 2, [32, 64], 4.0)
     assert fine < 0.06 and order > 1.7
@@ -32,14 +33,9 @@ def test_continuum_limit_3d(name):
     assert fine < 0.12 and order > 1.5
 
 
-def test_artificial_viscosity_is_mg_with_equivalent_nu():
-    # nu = alpha h c0 / (2 (n + 2)); the xi^2 = 0.01 h^2 regularisation leaves a ~2 % plateau (see verify table)
-    (_, _, _, _, _, coarse, _), (_, _, _, _, _, fine, _) = convergence("artificial", 2, [32, 64], 4.0)
-    assert fine < 0.05 and fine < 0.5 * coarse
-
-
-def random_cloud(name: str, dim: int = 2, seed: int = 5):
-    cfg = periodic_case(dim, 12 if dim == 2 else 6, 1.5, MODELS[name], periodic=False)
+def random_cloud(name: str, dim: int = 2, seed: int = 5, renormalise: bool = False):
+    viscosity = {**MODELS[name], "renormalise": True} if renormalise else MODELS[name]
+    cfg = periodic_case(dim, 12 if dim == 2 else 6, 1.5, viscosity, periodic=False)
     rng = np.random.default_rng(seed)
     n = (12 if dim == 2 else 6) ** dim
     x = rng.random((n, dim))
@@ -60,6 +56,38 @@ def test_momentum_conservation_on_random_particles(name):
         assert abs(torque) > 1e-3 * torque_scale  # non-central pair forces
     else:
         assert abs(torque) < 1e-12 * torque_scale
+
+
+@pytest.mark.parametrize("name", ["morris", "monaghan_gingold", "artificial"])
+def test_renormalised_pairs_conserve_momentum_and_dissipate(name):
+    # weights 2 / (S_a + S_b), symmetric: on a cloud whose edge particles hold a fraction of the kernel's moment
+    cfg, x, v = random_cloud(name, renormalise=True)
+    pos, acc, _, power = viscous_acceleration(cfg, x, v)
+    m = cfg.fluid.rho0 * cfg.dx**2
+    assert np.abs((m * acc).sum(axis=0)).max() < 1e-12 * m * np.abs(acc).sum()
+    if name != "morris":
+        torque = m * (pos[:, 0] * acc[:, 1] - pos[:, 1] * acc[:, 0]).sum()
+        assert abs(torque) < 1e-12 * m * (np.linalg.norm(pos, axis=1) * np.linalg.norm(acc, axis=1)).sum()
+    assert power < 0
+
+
+def viscous_gain(viscosity: dict, perturb: float, nx: int = 48, seed: int = 2) -> float:
+    """sum a . a_exact / sum a_exact^2 on the lattice displaced at random by up to ``perturb`` dx (h = 2 dx)."""
+    cfg = periodic_case(2, nx, 2.0, viscosity)
+    x = build(cfg).pos
+    x = np.mod(x + perturb * cfg.dx * np.random.default_rng(seed).uniform(-1, 1, x.shape), 1.0)
+    pos, acc, eff, _ = viscous_acceleration(cfg, x, wave_field(x)[0])
+    _, lap, grad_div = wave_field(pos)
+    exact = (eff.mu * lap + (eff.mu + eff.lam) * grad_div) / cfg.fluid.rho0
+    return float((acc * exact).sum() / (exact * exact).sum())
+
+
+def test_renormalisation_takes_the_particle_arrangement_out_of_the_viscosity():
+    # Morris at nx = 48: displaced by up to dx / 4 the plain sum loses 0.4-0.6 % of its viscosity (seeds 1-3), the
+    # renormalised one keeps the lattice's to 0.1 % (measured 0.9838-0.9855 vs 0.9897; 0.9895-0.9912 vs 0.9905)
+    plain, renormalised = {"model": "morris", "nu": 0.01}, {"model": "morris", "nu": 0.01, "renormalise": True}
+    assert viscous_gain(plain, 0.0) - viscous_gain(plain, 0.25) > 0.003
+    assert abs(viscous_gain(renormalised, 0.25) - viscous_gain(renormalised, 0.0)) < 0.002
 
 
 @pytest.mark.parametrize("name", list(MODELS))

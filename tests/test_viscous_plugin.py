@@ -50,6 +50,7 @@ TOY = types.SimpleNamespace(
     at_nu=lambda nu, ctx: ToyParams(nu=nu),
     SAMPLE={"nu": 0.01},
     ROW=Row("`nu`", "a toy", "-mu", "linear momentum"),
+    H_OVER_DX=2.0,
     Model=ToyTerm,
 )
 

@@ -20,8 +20,6 @@ with both (``taichi-sph run``, alternating, each on a warm offline cache), print
 import argparse
 import json
 import math
-import os
-import platform
 import resource
 import statistics
 import subprocess
@@ -40,6 +38,7 @@ from taichi_sph.case import load as load_case  # noqa: E402
 from taichi_sph import output  # noqa: E402
 from taichi_sph.backend import ARCHS  # noqa: E402
 from taichi_sph.fields import reachable_fields  # noqa: E402
+from taichi_sph.machine import machine  # noqa: E402
 from taichi_sph.neighbors import SKIN, CellGrid  # noqa: E402
 from taichi_sph.solver import make as make_solver  # noqa: E402
 from taichi_sph.visuals import color_values, renderer_for  # noqa: E402
@@ -327,25 +326,6 @@ def whole_runs(rev: str, cases, rounds: int) -> None:
                 )
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], capture_output=True)
-
-
-VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512vl", "avx512bw", "avx512dq", "neon", "asimd")
-
-
-def machine() -> str:
-    """The CPU model, its vector extensions and the cores, which every ratio depends on (Linux /proc/cpuinfo)."""
-    model, flags = platform.processor() or platform.machine(), set()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "model name":
-                model = value.strip()
-            elif key.strip() in ("flags", "Features"):
-                flags |= set(value.split())
-    except OSError:
-        pass
-    vector = " ".join(f for f in VECTOR_FLAGS if f in flags) or "unknown"
-    return f"CPU: {model}; vector extensions: {vector}; {os.cpu_count()} logical cores"
 
 
 def main():

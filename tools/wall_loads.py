@@ -14,7 +14,6 @@ OUT/wall_loads.md and OUT/P1_P2.png (the plot needs matplotlib: pip install -e "
 
 import argparse
 import csv
-import platform
 import sys
 from pathlib import Path
 
@@ -22,6 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from taichi_sph.case import load as load_case  # noqa: E402
+from taichi_sph.machine import machine  # noqa: E402
 from taichi_sph.output import read_csv  # noqa: E402
 from taichi_sph.references import BUCHNER, marrone, wall_pressure  # noqa: E402
 from taichi_sph.runner import run  # noqa: E402
@@ -42,21 +42,6 @@ COLUMNS = (
     + [f"P2_mean_deviation_{source}" for source in BUCHNER["buchner_2002_P2"]]
     + ["P1_upper_mean_deviation_trixi", "P1_second_peak_time", "wall_time_s"]
 )
-
-
-def cpu() -> str:
-    """The CPU model and its vector extensions (a speed figure means nothing without them)."""
-    model, flags = platform.processor() or "unknown CPU", set()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-            elif line.startswith("flags"):
-                flags = set(line.split(":", 1)[1].split())
-    except OSError:
-        pass
-    wanted = ("sse4_2", "avx", "avx2", "fma", "avx512f")
-    return f"{model}; {', '.join(f for f in wanted if f in flags) or 'no vector flags read'}"
 
 
 def one(option: str, h_over_dx: int, c0: float, out: Path) -> dict:
@@ -141,7 +126,7 @@ def main():
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    table = markdown(rows + peer_rows(), f"Wall impact (Buchner 2002), {cpu()}")
+    table = markdown(rows + peer_rows(), f"Wall impact (Buchner 2002), {machine()}")
     (args.out / "wall_loads.md").write_text(table + "\n")
     print(table)
     try:

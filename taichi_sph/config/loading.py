@@ -20,7 +20,11 @@ def apply_override(raw: dict, assignment: str) -> None:
     if "=" not in assignment:
         raise ConfigError(f"--set {assignment}: expected KEY=VALUE, e.g. time.end=0.1")
     key, text = assignment.split("=", 1)
-    value = yaml.safe_load(text) if text.strip() else None
+    try:
+        value = yaml.safe_load(text) if text.strip() else None
+    except yaml.YAMLError as err:
+        problem = getattr(err, "problem", None) or "not YAML"
+        raise ConfigError(f"--set {key}: the value {text!r} is not valid YAML ({problem})") from None
     parts = key.strip().split(".")
     node = raw
     for depth, part in enumerate(parts):

@@ -27,6 +27,7 @@ class Context:
     viscous: tuple  # the viscous terms (viscosity/base.py)
     real: object  # the type of sums (f64 where the backend has it)
     compensated: bool  # running sums are f32 Kahan sums (running.py)
+    normalisation: object = None  # the viscous pairs' weights (viscosity/normalised.py) or None
 
 
 @dataclass(frozen=True)

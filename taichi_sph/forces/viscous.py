@@ -2,7 +2,8 @@
 
     a_visc_i = sum_terms [sum_(fluid j) a_ij(v_i - v_j) + sum_(wall w) a_iw(v_i - v~_w)],
 
-with v~_w the wall's dummy velocity (``walls.py``), for the terms the case's wall condition sees (``slip/``).
+with v~_w the wall's dummy velocity (``walls.py``), for the terms the case's wall condition sees (``slip/``), each
+pair weighted where the model's keys ask for it (``viscosity/normalised.py``).
 The viscous power P = sum_i m_i v_i . a_visc_i is read as ``dissipation_power``; its time integral less the work
 of moving walls, int (P - P_w) dt with P_w = sum_i m_i sum_w v_w . a_iw, is ``dissipated`` (<= 0 as summed; the
 diagnostics report minus it), and int P_w dt is ``wall_work`` (a moving wall's viscous force does work, not
@@ -22,7 +23,8 @@ def make(ctx):
 @ti.data_oriented
 class Model(Term):
     def __init__(self, ctx):
-        self.terms, self.walls, self.p = ctx.viscous, ctx.walls, ctx.particles
+        self.terms, self.walls, self.p, self.norm = ctx.viscous, ctx.walls, ctx.particles, ctx.normalisation
+        self.renormalised = self.norm is not None
         condition = self.walls.condition if self.walls is not None else None
         self.seen = tuple(condition is not None and condition.sees(term) for term in self.terms)
         self.sees_walls = any(self.seen)
@@ -49,8 +51,12 @@ class Model(Term):
     @ti.func
     def pair(self, i, j, dr, r, f, acc: ti.template()):
         vij = acc.v_i - self.p.vel[j]
+        a = dr * 0.0
         for k in ti.static(range(len(self.terms))):
-            acc.visc += self.terms[k].pair(i, j, dr, r, f, vij)
+            a += self.terms[k].pair(i, j, dr, r, f, vij)
+        if ti.static(self.renormalised):
+            a *= self.norm.weight(i, j)
+        acc.visc += a
 
     @ti.func
     def wall_pair(self, i, j, dr, r, f, acc: ti.template()):
@@ -60,6 +66,8 @@ class Model(Term):
             for k in ti.static(range(len(self.terms))):
                 if ti.static(self.seen[k]):
                     a_wall += self.terms[k].wall_pair(i, j, dr, r, f, vij)
+            if ti.static(self.renormalised):
+                a_wall *= self.norm.wall_weight(i)
         acc.visc += a_wall
         if ti.static(self.moving_walls):  # its work on the fluid (v_w = 0 for a fixed wall)
             acc.wall_viscous_power += a_wall.dot(self.p.vel[j])

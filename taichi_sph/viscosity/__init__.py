@@ -21,6 +21,12 @@ def context(cfg) -> Context:
     return Context(dim=cfg.dim, h=cfg.h, c0=cfg.fluid.c0, rho0=cfg.fluid.rho0, kernel=cfg.kernel.type)
 
 
+def needed_h_over_dx(cfg) -> float | None:
+    """The h / dx a case's viscous model needs (``H_OVER_DX``, base.py), where its kernel is below it, else None."""
+    needed = REGISTRY[cfg.viscosity.model].H_OVER_DX
+    return needed if needed is not None and cfg.kernel.h_over_dx < needed - 1e-9 else None
+
+
 def addons_of(cfg) -> dict:
     """The addon terms a validated case uses, by key, with their parameters."""
     return {key: getattr(cfg.viscosity, key) for key in ADDONS if getattr(cfg.viscosity, key) is not None}
@@ -65,11 +71,14 @@ def samples() -> dict:
 
 def model_table() -> str:
     """The README's table of viscous terms."""
-    lines = ["| `viscosity.model` | keys | what it computes | lambda | conserves |", "|---|---|---|---|---|"]
+    lines = [
+        "| `viscosity.model` | keys | what it computes | lambda | conserves | h / dx it needs |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, module in REGISTRY.items():
-        r = module.ROW
-        lines.append(f"| `{name}` | {r.keys} | {r.computes} | {r.lam} | {r.conserves} |")
+        r, h = module.ROW, module.H_OVER_DX
+        lines.append(f"| `{name}` | {r.keys} | {r.computes} | {r.lam} | {r.conserves} | {'' if h is None else h} |")
     for key, addon in ADDONS.items():
         r = addon.ROW
-        lines.append(f"| `{addon.COMPLETES}` + `{key}` | {r.keys} | {r.computes} | {r.lam} | {r.conserves} |")
+        lines.append(f"| `{addon.COMPLETES}` + `{key}` | {r.keys} | {r.computes} | {r.lam} | {r.conserves} | |")
     return "\n".join(lines)

@@ -3,8 +3,13 @@
     a_a = alpha h c0 sum_b (m_b / rho_ab) (v_ab . r_ab) / (r_ab^2 + xi^2) grad_a W_ab,
     rho_ab = (rho_a + rho_b) / 2,  xi^2 = 0.01 h^2.
 
-Same form as Monaghan-Gingold, so in the continuum limit it is a Newtonian viscosity with
-nu = alpha h c0 / (2 (n + 2)) and second viscosity lambda = mu. ``approaching_only`` applies it to pairs with
+Monaghan-Gingold's form softened by xi, so in the continuum limit it is a Newtonian viscosity with second viscosity
+lambda = mu and
+
+    nu = s alpha h c0 / (2 (n + 2)),   s = int F r^(n+3) / (r^2 + xi^2) dr / int F r^(n+1) dr
+
+(``kernels.softened_share``; Wendland C2: 0.984 in 2-D, 0.989 in 3-D): without s the operator check stalls 1.6 %
+off this nu however fine the lattice. ``approaching_only`` applies it to pairs with
 v_ab . r_ab < 0 only (DualSPHysics); the equivalence then holds in compression only.
 """
 
@@ -13,21 +18,27 @@ from typing import Annotated as A
 
 import taichi as ti
 
+from ..kernels import softened_share
 from .base import Effective, Row, Term
+from .physical import RENORMALISE
 
 SAMPLE = {"alpha": 0.05}
 ROW = Row(
     "`alpha`, `approaching_only`",
-    "Monaghan's artificial viscosity; a Newtonian viscosity with `nu = alpha h c0 / (2 (n + 2))` (printed at start)",
+    "Monaghan's artificial viscosity; a Newtonian viscosity with `nu = s alpha h c0 / (2 (n + 2))`, s the share "
+    "its softening xi^2 = 0.01 h^2 leaves (Wendland C2: 0.984 in 2-D; printed at start)",
     "mu",
     "linear and angular momentum",
 )
+# Monaghan-Gingold's form, its lattice error (monaghan_gingold.py)
+H_OVER_DX = 3.5
 
 
 @dataclass
 class Params:
-    alpha: A[float, "artificial-viscosity coefficient; nu = alpha h c0 / (2 (n + 2))"] = 0.02
+    alpha: A[float, "artificial-viscosity coefficient; nu = s alpha h c0 / (2 (n + 2)), s ~ 0.98"] = 0.02
     approaching_only: A[bool, "only pairs with v_ab . r_ab < 0 (DualSPHysics)"] = False
+    renormalise: A[bool, RENORMALISE] = False
 
 
 def check(params: Params, path: str) -> None:
@@ -35,12 +46,19 @@ def check(params: Params, path: str) -> None:
         raise ValueError(f"{path}.alpha: expected a number >= 0, got {params.alpha}")
 
 
+XI2 = 0.01  # the softening xi^2 / h^2
+
+
+def nu_per_alpha(ctx) -> float:
+    return softened_share(ctx.kernel, ctx.dim, XI2) * ctx.h * ctx.c0 / (2.0 * (ctx.dim + 2))
+
+
 def effective(params: Params, ctx):
-    return Effective.from_nu(params.alpha * ctx.h * ctx.c0 / (2.0 * (ctx.dim + 2)), 1.0, ctx)
+    return Effective.from_nu(params.alpha * nu_per_alpha(ctx), 1.0, ctx)
 
 
 def at_nu(nu: float, ctx) -> Params:
-    return Params(alpha=2.0 * (ctx.dim + 2) * nu / (ctx.h * ctx.c0))
+    return Params(alpha=nu / nu_per_alpha(ctx))
 
 
 @ti.data_oriented
@@ -49,7 +67,7 @@ class Model(Term):
 
     def __init__(self, params: Params, ctx, particles):
         self.coef = params.alpha * ctx.h * ctx.c0
-        self.xi2 = 0.01 * ctx.h**2
+        self.xi2 = XI2 * ctx.h**2
         self.approaching_only = params.approaching_only
         self.p = particles
 

@@ -10,6 +10,9 @@ completes a model (the bulk term) is registered in ``ADDONS`` and read from ``vi
 - ``at_nu(nu, ctx) -> Params``: its keys for a given shear viscosity (the viewer's model switch);
 - ``SAMPLE``: keys for the operator check (``taichi-sph verify``);
 - ``ROW``: its line of the README's model table;
+- ``H_OVER_DX``: the smoothing length it needs, the smallest h / dx (of 2, 2.5, 3, ...) at which its pair sum on a
+  regular square lattice is within 0.5 % of its continuum limit for a long shear wave along an axis and along a
+  diagonal (Wendland C2; None for no term): the sweeps use it, and a case below it is told so at start;
 - optional ``bound(params) -> str``: where its continuum limit is a bound rather than its viscosity, what it is
   (printed beside the viscosities at start);
 - ``Model``: None for no term, or a ``Term`` (below) made with ``(params, ctx, particles)`` (an addon: with

@@ -18,13 +18,14 @@ from .physical import over_rho, shear_effective
 
 ROW = Row(
     "`nu` or `mu`, optional `bulk`",
-    "Monaghan-Gingold 1983 with K = 2 (n + 2): "
-    "`mu lap(v) + 2 mu grad(div v)`; K is the continuum value, which a lattice at h = 2 dx misses (its moments "
-    "sum_b V_b x^4 F / r^2 and sum_b V_b x^2 y^2 F / r^2 are off 3/4 and 1/4 unequally, so no scalar K fixes "
-    "it): use h >= 3 dx",
+    "Monaghan-Gingold 1983 with K = 2 (n + 2): `mu lap(v) + 2 mu grad(div v)`; K is the continuum value, "
+    "which a lattice misses anisotropically below h = 3.5 dx (4 % at 2 dx)",
     "mu",
     "linear and angular momentum",
 )
+# the fourth moments of V_b F / r^2 are anisotropic on a lattice: -4.1 / +3.9 % (axis / diagonal) at h = 2 dx, -0.9 /
+# +0.9 % at 3 dx, -0.5 / +0.5 % at 3.5 dx
+H_OVER_DX = 3.5
 
 LAMBDA_OVER_MU = 1.0  # the second viscosity its continuum limit implies
 

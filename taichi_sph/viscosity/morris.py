@@ -23,6 +23,8 @@ ROW = Row(
     "behaves as -mu",
     "linear momentum only",
 )
+# its lattice sum weighs V_b F, whose second moments a square lattice holds isotropic: 0.1 % off at h = 2 dx
+H_OVER_DX = 2.0
 
 LAMBDA_OVER_MU = -1.0  # the second viscosity its continuum limit implies
 IRROTATIONAL_SHARE = 0.5  # mu int |grad v|^2 over the Newtonian 2 mu int D:D (base.Effective)

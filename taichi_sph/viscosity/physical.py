@@ -16,6 +16,7 @@ from typing import Literal, Optional
 from .base import Effective
 
 SAMPLE = {"nu": 0.01}
+RENORMALISE = "divide each pair by the share of the kernel's moment the particles hold (normalised.py; confined flows)"
 FORMS = ("dynamic", "kinematic")
 
 
@@ -26,6 +27,7 @@ class ShearViscosity:
     form: A[Literal[FORMS], "which is constant: mu (dynamic), or nu (kinematic: mu = rho nu at each particle)"] = (
         "dynamic"
     )
+    renormalise: A[bool, RENORMALISE] = False
 
     def kinematic(self, rho0: float) -> float:
         return self.nu if self.nu is not None else self.mu / rho0

@@ -34,6 +34,8 @@ ROW = Row(
     "mu",
     "linear and angular momentum",
 )
+# the fourth moments of V_b F / r: -0.9 / +1.6 % (axis / diagonal) at h = 2 dx, -0.1 / +0.2 % at 3 dx
+H_OVER_DX = 3.0
 
 
 @dataclass
