@@ -26,7 +26,7 @@ geometry:
     - {lo: [0.0, 0.0], hi: [column, H]}
   tank: {lo: [0.0, 0.0], hi: [tank, wall]}
 initial: {type: hydrostatic}
-# free-slip walls: with no-slip walls the artificial viscosity's boundary layer on the floor (nu = alpha h c0 / 8,
+# free-slip walls: with no-slip walls the artificial viscosity's boundary layer on the floor (nu = s alpha h c0 / 8,
 # ~4000 x water at H/dx = 50) slows the surge (P1 rises at t sqrt(g/H) = 3.02 instead of the experiment's 2.49).
 # The repulsion keeps the run-up film (p ~ 0) out of the wall; without it a particle crosses the wall at the top.
 walls: {slip: free_slip, repulsion: 0.05}

@@ -56,7 +56,7 @@ def test_gauges_write_at_every_diagnostics_row_by_default(tmp_path):
 
 def test_residual_column_at_the_back_wall_follows_martin_moyce_with_free_slip_walls(tmp_path):
     # a/dx = 25 to tau = t sqrt(g/a) = 1.8: 1.0 % mean error with free-slip walls; with the default no-slip walls
-    # the artificial viscosity's boundary layer (nu = alpha h c0 / 8, ~700 x water) holds the water at the wall up:
+    # the artificial viscosity's boundary layer (nu = s alpha h c0 / 8, ~700 x water) holds the water at the wall up:
     # 14 % at a/dx = 25, 21 % at 50
     result = run_case(
         "dam_break",
