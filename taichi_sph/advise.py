@@ -47,8 +47,8 @@ COLUMNS = (
     "machine",
 )
 EXTRAPOLATE = 2.0  # past the finest measured resolution, at most this factor
-# a run's error scatters about the curve through its neighbours (Taylor-Green, Monaghan-Gingold: 0.63 % at nx = 50,
-# 0.75 % at 100): the advice aims at the target over this factor
+# a run's error scatters about the curve through its neighbours (Taylor-Green, Monaghan-Gingold renormalised at
+# h = 3.5 dx: 0.394 % at nx = 50, 0.491 % at 100): the advice aims at the target over this factor
 MARGIN = 1.25
 
 
@@ -65,7 +65,8 @@ def overrides(
     ``renormalise``: its pairs renormalised (viscosity/normalised.py) where the model has the key."""
     module = REGISTRY.get(model)
     if module is None or module.H_OVER_DX is None:
-        raise ConfigError(f"model {model!r}: expected a viscous model, one of {', '.join(REGISTRY)}")
+        terms = ", ".join(name for name, m in REGISTRY.items() if m.H_OVER_DX is not None)
+        raise ConfigError(f"model {model!r}: expected a viscous model with a term, one of {terms}")
     hdx = h_over_dx or module.H_OVER_DX
     base = case_files.load(case_path, [f"params.{param}={resolution}"])
     sets = [f"params.{param}={resolution}", f"kernel.h_over_dx={hdx:g}"]

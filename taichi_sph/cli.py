@@ -162,10 +162,8 @@ def _verify(args) -> int:
 
 
 def _advise(args) -> int:
-    import tempfile
-
     from . import advise
-    from .runner import run
+    from .runner import SimulationError, run
 
     target = advise.parse_error(args.error)
     source = advise.curves_path(Path(args.case), Path(args.curves) if args.curves else None)
@@ -176,22 +174,8 @@ def _advise(args) -> int:
     choices = advise.candidates(rows, aim)
     if not choices:
         raise config.ConfigError(f"{metric} <= {100 * target:g} %: no curve reaches it within its measured range")
-    speed = 1.0
     if args.calibrate:
-        best = choices[0]
-        curve = (best.model, best.h_over_dx, best.renormalised)
-        cheapest = min(
-            (r for r in rows if (r["model"], r["h_over_dx"], r["renormalised"]) == curve), key=lambda r: r["resolution"]
-        )
-        sets = advise.overrides(args.case, param, cheapest["resolution"], best.model, best.h_over_dx, best.renormalised)
-        with tempfile.TemporaryDirectory() as folder:
-            here = run(case.load(args.case, sets), Path(folder) / "run", echo=lambda *a: None).metrics
-        speed = here["wall_s"] / cheapest["wall_s"]
-        print(
-            f"calibration: {best.model} at {param} = {cheapest['resolution']} took {here['wall_s']:.3g} s here, "
-            f"{cheapest['wall_s']:.3g} s in the curves: wall times x {speed:.3g}"
-        )
-        choices = advise.candidates(rows, aim, speed)
+        choices = advise.candidates(rows, aim, _speed_here(args.case, rows, choices[0], param))
     print(
         f"to reach {metric} <= {100 * target:g} % (aiming at {100 * aim:.3g} %: one run scatters about the "
         "curve), cheapest first:"
@@ -207,12 +191,38 @@ def _advise(args) -> int:
     print(f"run it: {advise.command(args.case, sets)}")
     if args.run:
         cfg = case.load(args.case, sets)
-        metrics = run(cfg, args.out or Path("runs") / f"{cfg.name}_advised", echo=lambda *a: None).metrics
+        try:
+            metrics = run(cfg, args.out or Path("runs") / f"{cfg.name}_advised", echo=lambda *a: None).metrics
+        except SimulationError as err:
+            print(f"taichi-sph: run failed: {err}", file=sys.stderr)
+            return 2
         print(
             f"ran: {metric} {100 * metrics[metric]:.3g} % (predicted {100 * best.error:.3g} %), wall "
             f"{metrics['wall_s']:.3g} s (predicted {best.wall_s:.3g} s: x {metrics['wall_s'] / best.wall_s:.2f})"
         )
     return 0
+
+
+def _speed_here(case_path, rows: list, best, param: str) -> float:
+    """This machine's wall time over the curves' at the cheapest point of the best curve (run here once)."""
+    import tempfile
+
+    from . import advise
+    from .runner import run
+
+    curve = (best.model, best.h_over_dx, best.renormalised)
+    cheapest = min(
+        (r for r in rows if (r["model"], r["h_over_dx"], r["renormalised"]) == curve), key=lambda r: r["resolution"]
+    )
+    sets = advise.overrides(case_path, param, cheapest["resolution"], best.model, best.h_over_dx, best.renormalised)
+    with tempfile.TemporaryDirectory() as folder:
+        here = run(case.load(case_path, sets), Path(folder) / "run", echo=lambda *a: None).metrics
+    speed = here["wall_s"] / cheapest["wall_s"]
+    print(
+        f"calibration: {best.model} at {param} = {cheapest['resolution']} took {here['wall_s']:.3g} s here, "
+        f"{cheapest['wall_s']:.3g} s in the curves: wall times x {speed:.3g}"
+    )
+    return speed
 
 
 def _list(folder: Path) -> int:
