@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT))
 from taichi_sph.advise import COLUMNS, DATA, SWEEPS, overrides  # noqa: E402
 from taichi_sph.case import load as load_case  # noqa: E402
 from taichi_sph.machine import machine  # noqa: E402
-from taichi_sph.runner import run  # noqa: E402
+from taichi_sph.runner import SimulationError, run  # noqa: E402
 
 DEFAULT_RESOLUTIONS = {"taylor_green": [25, 50, 100], "poiseuille": [10, 20, 40], "standing_wave": [20, 30, 40]}
 DEFAULT_CASES = ["taylor_green", "standing_wave"]
@@ -44,7 +44,11 @@ def sweep(path: Path, param: str, metric: str, models, resolutions, h_over_dx, p
         for res in resolutions:
             sets = overrides(path, param, res, model, h_over_dx, not plain) + ["output.frame_interval=null"]
             cfg = load_case(path, sets)
-            m = run(cfg, out / "runs" / f"{cfg.name}_{model}_{res}", overwrite=True, echo=lambda *a: None).metrics
+            try:
+                m = run(cfg, out / "runs" / f"{cfg.name}_{model}_{res}", overwrite=True, echo=lambda *a: None).metrics
+            except SimulationError as err:  # a point that blows up is a finding: its line, and the sweep goes on
+                print(f"{cfg.name:14s} {model:18s} {param} = {res:<5d} failed: {err}".split("; run stopped")[0])
+                continue
             row = {
                 "case": cfg.name,
                 "model": model,
@@ -78,6 +82,9 @@ def orders(rows: list[dict]) -> dict:
         x = [math.log(r["resolution"]) for r in mine]
         y = [math.log(abs(r["error"])) for r in mine]
         steps = [-(y[k + 1] - y[k]) / (x[k + 1] - x[k]) for k in range(len(x) - 1)]
+        if len(x) < 2:
+            out[model] = (steps, math.nan)
+            continue
         mx, my = sum(x) / len(x), sum(y) / len(y)
         var = sum((a - mx) ** 2 for a in x)
         fitted = -sum((a - mx) * (b - my) for a, b in zip(x, y)) / var if var > 0 else math.nan
