@@ -99,6 +99,17 @@ def read_curves(path: Path) -> list[dict]:
     return rows
 
 
+def curve_of(row: dict) -> tuple:
+    """The curve a sweep row belongs to: (model, h / dx, renormalised)."""
+    return row["model"], row["h_over_dx"], row["renormalised"]
+
+
+def points(rows: list[dict], curve: tuple) -> list[dict]:
+    """A curve's measured points with an error, by resolution."""
+    mine = (r for r in rows if curve_of(r) == curve and r["error"] > 0)
+    return sorted(mine, key=lambda r: r["resolution"])
+
+
 def _loglog(x: float, xs: list, ys: list) -> float:
     """ys at x by straight lines between the points on log-log axes; past the ends, the end segment's line."""
     k = 1
@@ -120,15 +131,11 @@ class Choice:
 
 
 def candidates(rows: list[dict], target: float, speed: float = 1.0) -> list[Choice]:
-    """Per (model, h / dx) curve, the smallest resolution whose predicted error is <= target, cheapest first
+    """Per curve (``curve_of``), the smallest resolution whose predicted error is <= target, cheapest first
     (the caller divides its target by MARGIN)."""
     out = []
-    for curve in dict.fromkeys((r["model"], r["h_over_dx"], r.get("renormalised", False)) for r in rows):
-        model, hdx, renormalised = curve
-        mine = sorted(
-            (r for r in rows if (r["model"], r["h_over_dx"], r.get("renormalised", False)) == curve and r["error"] > 0),
-            key=lambda r: r["resolution"],
-        )
+    for curve in dict.fromkeys(curve_of(r) for r in rows):
+        mine = points(rows, curve)
         if len(mine) < 2:
             continue
         res = [r["resolution"] for r in mine]
@@ -139,6 +146,7 @@ def candidates(rows: list[dict], target: float, speed: float = 1.0) -> list[Choi
         for n in range(res[0], top + 1):
             e = _loglog(n, res, err)
             if e <= target:
+                model, hdx, renormalised = curve
                 out.append(Choice(model, hdx, n, e, speed * _loglog(n, res, wall), n in res, renormalised))
                 break
     return sorted(out, key=lambda c: c.wall_s)

@@ -210,10 +210,7 @@ def _speed_here(case_path, rows: list, best, param: str) -> float:
     from . import advise
     from .runner import run
 
-    curve = (best.model, best.h_over_dx, best.renormalised)
-    cheapest = min(
-        (r for r in rows if (r["model"], r["h_over_dx"], r["renormalised"]) == curve), key=lambda r: r["resolution"]
-    )
+    cheapest = advise.points(rows, (best.model, best.h_over_dx, best.renormalised))[0]
     sets = advise.overrides(case_path, param, cheapest["resolution"], best.model, best.h_over_dx, best.renormalised)
     with tempfile.TemporaryDirectory() as folder:
         here = run(case.load(case_path, sets), Path(folder) / "run", echo=lambda *a: None).metrics

@@ -21,7 +21,7 @@ class Passes:
         viscosity/, forces/); timeline: clock.StepClock (t^(n+1) of the force pass); real: the type of sums;
         norm: the viscous terms' normalisation (viscosity/normalised.py) or None."""
         self.p, self.grid, self.kernel, self.eos, self.walls, self.norm = particles, grid, kernel, eos, walls, norm
-        self.renormalised = norm is not None
+        self.renormalised = norm is not None  # for ti.static, which cannot test `is None`
         self.density_terms, self.viscous, self.forces = density_terms, viscous, forces
         self.timeline, self.real, self.has_walls = timeline, real, walls is not None
         self.diffusion_power = ti.field(real, ())  # sum_i m_i (p_i / rho_i^2) D_i: delta-SPH's power

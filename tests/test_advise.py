@@ -34,7 +34,10 @@ def test_a_case_below_the_smoothing_length_its_model_needs_is_told():
 
 
 def rows(model, points):
-    return [{"model": model, "h_over_dx": 2.0, "resolution": n, "error": e, "wall_s": w} for n, e, w in points]
+    return [
+        {"model": model, "h_over_dx": 2.0, "renormalised": False, "resolution": n, "error": e, "wall_s": w}
+        for n, e, w in points
+    ]
 
 
 def test_advice_interpolates_on_log_log_axes_and_extrapolates_only_a_converging_curve():

@@ -24,7 +24,7 @@ def make(ctx):
 class Model(Term):
     def __init__(self, ctx):
         self.terms, self.walls, self.p, self.norm = ctx.viscous, ctx.walls, ctx.particles, ctx.normalisation
-        self.renormalised = self.norm is not None
+        self.renormalised = self.norm is not None  # for ti.static, which cannot test `is None`
         condition = self.walls.condition if self.walls is not None else None
         self.seen = tuple(condition is not None and condition.sees(term) for term in self.terms)
         self.sees_walls = any(self.seen)

@@ -14,7 +14,9 @@ free surface S_a < 1 and the weight raises the viscosity there: for confined flo
 
 import taichi as ti
 
-FLOOR = 1e-3  # S is 0 in the solver's first step, whose density pass has no neighbour lists yet (solver._rates)
+# S is 0 in the solver's first step, whose density pass has no neighbour lists yet (solver._rates), and for a
+# particle that had no neighbour at x^(n+1/2) and has one at x^(n+1)
+FLOOR = 1e-3
 
 
 @ti.data_oriented
