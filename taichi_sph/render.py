@@ -18,6 +18,7 @@ import numpy as np
 import taichi as ti
 from PIL import Image, ImageDraw, ImageFont
 
+from . import ggui
 from .particles import WALL
 
 # viridis at 0, 1/4, 1/2, 3/4, 1 (matplotlib's table)
@@ -63,12 +64,13 @@ class FrameRenderer:
         self.offset = 0.5 * (np.array([width, above]) - self.scale * (view_hi - self.view_lo)) + [0.0, self.strip]
         self.radius_px = max(1.0, 0.5 * dx * self.scale)
         self.front_z = 0.5 * (lo[2] + hi[2]) if dim == 3 else 0.0  # 3-D: walls beyond it are left out
-        self.window, self.backend = window, "gui"
+        self.window, self.backend, self.offscreen = window, "gui", None
         if window is not None:
             self.canvas, self.backend = window.get_canvas(), "ggui"
         elif renderer in ("auto", "ggui"):
             try:
-                self.window = ti.ui.Window("taichi-sph", self.size, show_window=False)
+                self.offscreen = ggui.Window("taichi-sph", self.size, keep_layout=False, show_window=False)
+                self.window = self.offscreen.window
                 self.canvas = self.window.get_canvas()
                 self.backend = "ggui"
             except RuntimeError as err:
@@ -195,6 +197,15 @@ class FrameRenderer:
     def flush(self) -> None:
         """Wait until every frame is written; raise the first writer error."""
         self._collect(wait=True)
+
+    def close(self) -> None:
+        """Write the frames still pending and close the offscreen window (``ggui.py``)."""
+        try:
+            self.flush()
+        finally:
+            if self.offscreen is not None:
+                self.offscreen.close()
+                self.offscreen = self.window = None
 
     def _collect(self, wait: bool) -> None:
         for job in list(self.pending):

@@ -264,11 +264,12 @@ class Run:
             self._close_outputs()
 
     def _close_outputs(self) -> None:
-        """Flush diagnostics.csv and the frames still being written; a write fault is kept for ``finish``."""
+        """Flush diagnostics.csv and the frames still being written, and close the frames' window; a write fault
+        is kept for ``finish``."""
         try:
             self.diag.close()
             if self.renderer is not None:
-                self.renderer.flush()
+                self.renderer.close()
         except OSError as err:
             self.write_fault = self.write_fault or err
 

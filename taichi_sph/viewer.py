@@ -12,6 +12,7 @@ from pathlib import Path
 
 import taichi as ti
 
+from . import ggui
 from .runner import init_taichi
 from .visuals import COLOR_FIELDS, color_values, renderer_for
 from .scene import build
@@ -37,7 +38,8 @@ class Viewer:
         self.cfg, self.shots, self.echo, self.budget_s = cfg, Path(shots), echo, budget_s
         self.case = cfg  # as loaded: a model switch takes its form and addons from it
         init_taichi(cfg)
-        self.window = ti.ui.Window(f"taichi-sph: {cfg.name}", tuple(cfg.output.image_size), vsync=False)
+        self.shown = ggui.Window(f"taichi-sph: {cfg.name}", cfg.output.image_size, keep_layout=True, vsync=False)
+        self.window = self.shown.window
         self.gui = self.window.get_gui()
         self.field = cfg.output.color_by
         self.paused, self.shot_count, self.rate = False, 0, 0.0
@@ -105,6 +107,13 @@ class Viewer:
             w.text("space n r c m s q")
 
     def run(self, max_frames: int | None = None) -> None:
+        """Draw and step until the window closes, q or Esc (or max_frames); the window closes with it."""
+        try:
+            self._loop(max_frames)
+        finally:
+            self.shown.close()
+
+    def _loop(self, max_frames: int | None) -> None:
         frames = 0
         while self.window.running and (max_frames is None or frames < max_frames):
             self._screenshot = False

@@ -78,7 +78,7 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
             solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png", field, unit, float(data["t"])
         )
         k += 1
-    renderer.flush()
+    renderer.close()
     echo(f"{k} frames in {out}")
     if mp4:
         ffmpeg = shutil.which("ffmpeg")

@@ -39,6 +39,17 @@ def test_frames_are_valid_and_not_blank(tmp_path, renderer):
     assert legend["renderer"] == renderer and legend["range"] == [0.0, 3.0]
 
 
+def test_a_run_leaves_the_working_folder_as_it_found_it(tmp_path, monkeypatch):
+    """GGUI writes imgui.ini into the working folder when its window closes: a run takes its own away and leaves
+    one the folder had untouched."""
+    monkeypatch.chdir(tmp_path)
+    run_case("dam_break", tmp_path / "first", *SMALL, "output.renderer=ggui")
+    assert not (tmp_path / "imgui.ini").exists()
+    (tmp_path / "imgui.ini").write_text("[Window][another program's]\n")
+    run_case("dam_break", tmp_path / "second", *SMALL, "output.renderer=ggui")
+    assert (tmp_path / "imgui.ini").read_text() == "[Window][another program's]\n"
+
+
 def test_frame_text_tells_the_time(tmp_path):
     """Two frames differ in the strip only where t is written (same field, same range)."""
     result = run_case("dam_break", tmp_path, *SMALL, "output.renderer=gui")

@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from conftest import CASES, ROOT
+from conftest import CASES
 from png import read_png
 
 NEEDED = ("Xvfb", "xdotool")
@@ -42,7 +42,11 @@ def xdotool(disp, *args):
 
 
 def test_viewer_keys_and_screenshot(tmp_path, display):
-    env = {**os.environ, "DISPLAY": display}
+    """The keys act, a screenshot shows the fluid and the walls, and GGUI's imgui.ini lands in the user's config
+    folder, not in the folder the viewer ran in."""
+    here, config = tmp_path / "here", tmp_path / "config"
+    here.mkdir()
+    env = {**os.environ, "DISPLAY": display, "XDG_CONFIG_HOME": str(config)}
     viewer = subprocess.Popen(
         [
             sys.executable,
@@ -58,7 +62,7 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        cwd=ROOT,
+        cwd=here,
         env=env,
     )
     try:
@@ -101,6 +105,7 @@ def test_viewer_keys_and_screenshot(tmp_path, display):
     coloured = (np.ptp(img.astype(int), axis=-1) > 60).mean()  # viridis particles
     grey = (np.all(np.abs(img.astype(int) - 153) < 12, axis=-1)).mean()  # the walls
     assert coloured > 0.01 and grey > 0.01
+    assert not (here / "imgui.ini").exists() and (config / "taichi-sph" / "imgui.ini").is_file()
 
 
 def test_a_model_switch_keeps_the_form_and_the_addons_of_the_case():

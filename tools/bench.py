@@ -280,7 +280,9 @@ def output_cost(cfg, scene, solver) -> dict:
                 output.write_vtu(Path(tmp) / "s.vtu", state)
 
         frame()
-        return {"frame_s": timed(frame, 3)[0], "snapshot_s": timed(snapshot, 3)[0]}
+        costs = {"frame_s": timed(frame, 3)[0], "snapshot_s": timed(snapshot, 3)[0]}
+        renderer.close()
+        return costs
 
 
 def whole_runs(rev: str, cases, rounds: int) -> None:
