@@ -27,6 +27,7 @@ SWEEPS = {
     "taylor_green": ("nx", "l1_velocity_error", (25, 50, 100)),
     "poiseuille": ("ny", "profile_error_final", (10, 20, 40)),
     "standing_wave": ("H_over_dx", "energy_decay_relative_error", (20, 30, 40)),
+    "abc_flow": ("nx", "l1_velocity_error", (16, 24, 32)),  # 3-D; at h = 3.5 dx (MG's) the cube needs nx >= 18
 }
 # params counted in particle spacings that must hold the kernel: at least this many h / dx (wall layers: the
 # support; a periodic length: 2.5 supports and a margin, neighbors.py)

@@ -7,9 +7,10 @@ revision.
 
 Cases: dam2d_3700 (a/dx = 34), dam2d_1e4, dam2d_1e5, dam2d_1e6 (2-D dam break, h = 2 dx, Wendland C2, artificial
 viscosity, delta-SPH, walls), tg2d_2500 (the shipped Taylor-Green, nx = 50) and tg2d_1e5 (Taylor-Green with
-Monaghan-Gingold and shifting), dam3d_2e5 (3-D dam break, h = 1.5 dx). Default: all but dam2d_1e6 and dam3d_2e5
-(add them by name). Figures are medians of the repeats after a warm-up (the fastest repeat too: on a shared machine
-it is the steadier figure); each repeat of the steps is followed by one of the bare loop, and the ratio is the
+Monaghan-Gingold and shifting), dam3d_2e5 (3-D dam break, h = 1.5 dx), abc3d_32 and abc3d_1e6 (the 3-D ABC flow,
+Morris and shifting, 32^3 and 100^3 particles). Default: all but dam2d_1e6 and the 3-D ones (add them by name).
+Figures are medians of the repeats after a warm-up (the fastest repeat too: on a shared machine it is the steadier
+figure); each repeat of the steps is followed by one of the bare loop, and the ratio is the
 median of the repeats' ratios (a shared machine's speed drifts within seconds); where the step's grid lists fluid
 and wall particles apart (a scene with walls), a bare loop over lists of both kinds together follows too (the
 floor without that split); the start-up (scene, fields, JIT compile or offline-cache load) is timed apart.
@@ -66,6 +67,8 @@ CASES = {
     "dam2d_1e6": lambda: dam_break(1e6, 2, 2.0),
     "tg2d_1e5": lambda: taylor_green(1e5),
     "dam3d_2e5": lambda: dam_break(2e5, 3, 1.5),
+    "abc3d_32": lambda: ("abc_flow", ["params.nx=32"]),
+    "abc3d_1e6": lambda: ("abc_flow", ["params.nx=100"]),
 }
 
 

@@ -45,6 +45,17 @@ class Check:
 
 CHECKS = [
     Check("taylor_green", "taylor_green", "l1_velocity_error", 0.02, [], ["params.nx=100"], resolution="nx"),
+    # 3-D: the quick runs at nx = 16 (3.5 % for Morris), the full at the nx = 32 the 1 % bar is for
+    Check("abc_flow Morris", "abc_flow", "decay_rate_relative_error", 0.05, ["params.nx=16"], [], resolution="nx"),
+    Check(
+        "abc_flow MG",
+        "abc_flow",
+        "decay_rate_relative_error",
+        0.05,
+        ["params.nx=16", "viscosity.model=monaghan_gingold"],
+        ["viscosity.model=monaghan_gingold"],
+        resolution="nx",
+    ),
     Check(
         "poiseuille", "poiseuille", "profile_error_final", 0.01, [], ["params.ny=80", "params.nx=24"], resolution="ny"
     ),
@@ -254,12 +265,12 @@ def plot_row(row, report: Path) -> Path | None:
         ax.plot(prof["y"] * 1e3, prof["u_exact"], "k-", label="series solution")
         ax.plot(prof["y"] * 1e3, prof["u"], "o", mfc="none", label="taichi-sph (row means)")
         ax.set_xlabel("y (mm)"), ax.set_ylabel("u (m/s)")
-    elif case == "taylor_green":
-        tg = read_csv(folder / "taylor_green.csv")
+    elif case in ("taylor_green", "abc_flow"):
+        tg = read_csv(folder / f"{case}.csv")
         e0 = tg["kinetic"][0]
-        rate = row["metrics"]["decay_rate_exact"]
+        rate = row["metrics"]["decay_rate_exact"]  # of the velocity: 2 nu k^2 (Taylor-Green), nu k^2 (ABC)
         ax.semilogy(tg["t"], tg["kinetic"] / e0, label="taichi-sph")
-        ax.semilogy(tg["t"], np.exp(-2 * rate * tg["t"]), "k--", label="exact exp(-4 nu k^2 t)")
+        ax.semilogy(tg["t"], np.exp(-2 * rate * tg["t"]), "k--", label=f"exact exp(-{2 * rate:.3g} t)")
         ax.set_xlabel("t (s)"), ax.set_ylabel("E_kin / E_kin(0)")
     elif case == "elliptical_drop":
         sa = read_csv(folder / "semi_axes.csv")

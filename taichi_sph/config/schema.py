@@ -92,6 +92,9 @@ class DomainConfig:
 class InitialConfig:
     type: A[InitialField, "named initial field (the guide's table of initial fields)"] = "rest"
     U: A[float, "amplitude of the analytic field (m/s; 1/s for extensional)"] = 1.0
+    coefficients: A[
+        Optional[list[float]], "a field's own coefficients in units of U (abc_flow: A, B, C; default 1, 1, 1)"
+    ] = None
 
 
 @dataclass

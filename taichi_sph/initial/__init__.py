@@ -1,7 +1,16 @@
 """Initial-field registry: ``initial.type`` in a case names one module here. The contract of a module is in
 ``base.py``; the schema's choices, the load-time checks and the scene's fields are derived from this one line."""
 
-from . import acoustic_wave, decelerating_channel, elliptical_drop, extensional, hydrostatic, rest, taylor_green
+from . import (
+    abc_flow,
+    acoustic_wave,
+    decelerating_channel,
+    elliptical_drop,
+    extensional,
+    hydrostatic,
+    rest,
+    taylor_green,
+)
 
 REGISTRY = {
     "rest": rest,
@@ -11,6 +20,7 @@ REGISTRY = {
     "acoustic_wave": acoustic_wave,
     "elliptical_drop": elliptical_drop,
     "decelerating_channel": decelerating_channel,
+    "abc_flow": abc_flow,
 }
 
 

@@ -7,6 +7,7 @@ from typing import Annotated as A
 from typing import Optional
 
 from . import (
+    abc_flow,
     acoustic_decay,
     channel,
     channel_decay,
@@ -31,6 +32,7 @@ REGISTRY = {
     "standing_wave": standing_wave,
     "pressure": pressure,
     "height": height,
+    "abc_flow": abc_flow,
 }
 
 INTERVAL = A[
