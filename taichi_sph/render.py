@@ -1,5 +1,6 @@
 """Offscreen PNG frames: Taichi GGUI (``ti.ui.Window(show_window=False)``), or Taichi's CPU ``ti.GUI`` where no
-Vulkan driver exists. Particles are coloured by one field over a fixed range (viridis), walls grey. Below the
+Vulkan driver exists. Particles are coloured by one field over a fixed range (viridis; the cool-warm diverging
+map for a signed field), walls grey. Below the
 particles a strip holds the colour bar, its range at its ends, the field with its unit and the time (text drawn
 with Pillow, which also writes the PNG); the range is stated in ``frames/legend.json`` too. The picture is drawn
 and read back on the calling thread; its caption and PNG are written by one writer thread, in order, while the run
@@ -29,6 +30,15 @@ _VIRIDIS = (
     (0.369, 0.789, 0.383),
     (0.993, 0.906, 0.144),
 )
+# Moreland 2009's cool-warm diverging map at 0, 1/4, 1/2, 3/4, 1 (for a signed field, its centre at 0)
+_COOLWARM = (
+    (0.230, 0.299, 0.754),
+    (0.552, 0.690, 0.996),
+    (0.865, 0.865, 0.865),
+    (0.958, 0.604, 0.482),
+    (0.706, 0.016, 0.150),
+)
+COLORMAPS = ("viridis", "coolwarm")
 _BAR = 64  # colour-bar swatches
 _BAR_SPAN = (0.35, 0.65)  # the bar's ends, as fractions of the image width
 _STRIP = 0.1  # the share of the image height below the particles: colour bar and text
@@ -37,7 +47,8 @@ _FOV = 40.0  # the 3-D camera's vertical field of view, degrees
 
 
 @ti.func
-def viridis(s):
+def shade(s, diverging):
+    """The colour at s in [0, 1] of viridis, or of the cool-warm map where ``diverging`` (a runtime flag)."""
     s = ti.min(ti.max(s, 0.0), 1.0) * 4.0
     k = ti.min(ti.cast(ti.floor(s), ti.i32), 3)
     f = s - k
@@ -45,6 +56,8 @@ def viridis(s):
     for m in ti.static(range(4)):
         if k == m:
             c = (1.0 - f) * ti.Vector(_VIRIDIS[m]) + f * ti.Vector(_VIRIDIS[m + 1])
+            if diverging:
+                c = (1.0 - f) * ti.Vector(_COOLWARM[m]) + f * ti.Vector(_COOLWARM[m + 1])
     return c
 
 
@@ -87,7 +100,8 @@ class FrameRenderer:
         self.bar_xy = ti.Vector.field(2, ti.f32, _BAR)
         self.bar_rgb = ti.Vector.field(3, ti.f32, _BAR)
         self.bar_radius_px = 0.6 * (_BAR_SPAN[1] - _BAR_SPAN[0]) * width / _BAR
-        self._fill_bar(0.5 * self.strip / height)
+        self.colormap = "viridis"
+        self._fill_bar(0.5 * self.strip / height, 0)
         self.font_size = max(9, int(0.42 * self.strip))
         self.font = _font(self.font_size)
         self.writer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="taichi-sph-frames")
@@ -116,11 +130,11 @@ class FrameRenderer:
         return x[:, :2] + x[:, 2:3] * _OBLIQUE
 
     @ti.kernel
-    def _fill_bar(self, y: float):
+    def _fill_bar(self, y: float, diverging: ti.i32):
         for k in self.bar_xy:
             s = (k + 0.5) / _BAR
             self.bar_xy[k] = ti.Vector([_BAR_SPAN[0] + (_BAR_SPAN[1] - _BAR_SPAN[0]) * s, y])
-            self.bar_rgb[k] = viridis(s)
+            self.bar_rgb[k] = shade(s, diverging)
 
     @ti.kernel
     def _fill(
@@ -137,6 +151,7 @@ class FrameRenderer:
         vy: float,
         w: float,
         hgt: float,
+        diverging: ti.i32,
     ):
         for i in self.xy:
             x = pos[i]
@@ -155,11 +170,15 @@ class FrameRenderer:
                 self.radius[i] = self.radius_3d if shown else 0.0
             self.rgb[i] = ti.Vector([0.6, 0.6, 0.6])
             if kind[i] != WALL:
-                self.rgb[i] = viridis((value[i] - lo) / (hi - lo))
+                self.rgb[i] = shade((value[i] - lo) / (hi - lo), diverging)
 
-    def draw(self, pos, kind, value: np.ndarray, value_range) -> None:
-        """Colour the particles; on GGUI, draw them and the colour bar on the canvas."""
+    def draw(self, pos, kind, value: np.ndarray, value_range, colormap: str = "viridis") -> None:
+        """Colour the particles on ``colormap`` (one of COLORMAPS); on GGUI, draw them and the colour bar."""
         lo, hi = map(float, value_range)
+        diverging = COLORMAPS.index(colormap)
+        if colormap != self.colormap:
+            self.colormap = colormap
+            self._fill_bar(0.5 * self.strip / self.size[1], diverging)
         self._fill(
             pos,
             kind,
@@ -170,6 +189,7 @@ class FrameRenderer:
             *self.offset,
             *self.view_lo,
             *self.size,
+            diverging,
         )
         if self.backend == "ggui":
             self.canvas.set_background_color((1.0, 1.0, 1.0))
@@ -185,10 +205,21 @@ class FrameRenderer:
                 self.canvas.circles(self.xy, radius=self.radius_px / self.size[1], per_vertex_color=self.rgb)
             self.canvas.circles(self.bar_xy, radius=self.bar_radius_px / self.size[1], per_vertex_color=self.bar_rgb)
 
-    def render(self, pos, kind, value: np.ndarray, value_range, path: Path, field: str, unit: str, t: float) -> None:
-        """A PNG of the particles coloured by ``field`` (in ``unit``) at time t, with the bar's range written out
-        (by the writer thread: ``flush`` before reading it)."""
-        self.draw(pos, kind, value, value_range)
+    def render(
+        self,
+        pos,
+        kind,
+        value: np.ndarray,
+        value_range,
+        path: Path,
+        field: str,
+        unit: str,
+        t: float,
+        colormap: str = "viridis",
+    ) -> None:
+        """A PNG of the particles coloured by ``field`` (in ``unit``) at time t on ``colormap``, with the bar's range
+        written out (by the writer thread: ``flush`` before reading it)."""
+        self.draw(pos, kind, value, value_range, colormap)
         path.parent.mkdir(parents=True, exist_ok=True)
         columns = self._columns()
         self._collect(wait=len(self.pending) >= 2)  # at most two pictures in memory
@@ -264,13 +295,13 @@ def _font(size: int):
         return ImageFont.load_default()
 
 
-def write_legend(folder: Path, field: str, unit: str, value_range, backend: str) -> None:
+def write_legend(folder: Path, field: str, unit: str, value_range, backend: str, colormap: str) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     legend = {
         "color_by": field,
         "unit": unit,
         "range": list(map(float, value_range)),
-        "colormap": "viridis",
+        "colormap": colormap,
         "colorbar": "below the particles, low at left, its range written at its ends",
         "walls": "grey",
         "renderer": backend,

@@ -287,9 +287,9 @@ class Run:
     def _outputs(self, t: float, state) -> None:
         solver, cfg = self.solver, self.cfg
         if self.renderer is not None and self.frames.due(t):
-            values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
+            values, unit, vrange, cmap = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
             if self.frame_count == 0:
-                write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend)
+                write_legend(self.folder / "frames", cfg.output.color_by, unit, vrange, self.renderer.backend, cmap)
             self.renderer.render(
                 solver.p.pos,
                 solver.p.kind,
@@ -299,6 +299,7 @@ class Run:
                 cfg.output.color_by,
                 unit,
                 t,
+                cmap,
             )
             self.frame_count += 1
         if self.gauge_rows.due(t):  # gauges at a rate of their own (probes.pressure_interval)

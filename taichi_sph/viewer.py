@@ -14,7 +14,7 @@ import taichi as ti
 
 from . import ggui
 from .runner import init_taichi
-from .visuals import COLOR_FIELDS, color_values, renderer_for
+from .visuals import color_fields, color_values, renderer_for
 from .scene import build
 from .solver import Solver
 from .viscosity import ADDONS, REGISTRY, context
@@ -68,7 +68,8 @@ class Viewer:
             self.diag = self.solver.diagnostics()
             self.echo("reset to t = 0")
         elif key == "c":
-            self.field = COLOR_FIELDS[(COLOR_FIELDS.index(self.field) + 1) % len(COLOR_FIELDS)]
+            fields = color_fields(self.cfg.dim)
+            self.field = fields[(fields.index(self.field) + 1) % len(fields)]
             self.echo(f"colour by {self.field}")
         elif key == "m":
             models = tuple(REGISTRY)
@@ -123,14 +124,14 @@ class Viewer:
             if not self.paused:
                 self._advance()
             state = self.solver.arrays()
-            values, _, vrange = color_values(
+            values, _, vrange, cmap = color_values(
                 self.cfg,
                 self.solver,
                 state,
                 self.field,
                 self.cfg.output.color_range if self.field == self.cfg.output.color_by else None,
             )
-            self.renderer.draw(self.solver.p.pos, self.solver.p.kind, values, vrange)
+            self.renderer.draw(self.solver.p.pos, self.solver.p.kind, values, vrange, cmap)
             self._panel()
             if self._screenshot:
                 self.shots.mkdir(parents=True, exist_ok=True)

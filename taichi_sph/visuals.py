@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from . import case, config, output
+from .config.schema import COLOR_FIELDS
 from . import solver as solver_mod
 from .render import FrameRenderer, write_legend
 
@@ -21,11 +22,20 @@ def view_box(cfg, scene):
     return lo - margin, hi + margin
 
 
-COLOR_FIELDS = ("speed", "pressure", "density", "vorticity")
+def color_fields(dim: int) -> tuple:
+    """The fields a frame of a case of dimension ``dim`` may be coloured by."""
+    return tuple(f for f in COLOR_FIELDS if f != "velocity_z" or dim == 3)
+
+
+def signed(field: str, dim: int) -> bool:
+    """A field of either sign, drawn on a diverging map centred at 0: a velocity component, the 2-D vorticity."""
+    return field.startswith("velocity_") or (field == "vorticity" and dim == 2)
 
 
 def color_values(cfg, solver, state, field: str, value_range=None):
-    """Values, unit and colour range of a field; the default ranges follow from c0 (design Mach 0.1)."""
+    """Values, unit, colour range and colour map of a field. Default ranges: from c0 (design Mach 0.1) for speed,
+    pressure and density; +-99th percentile of |value| for a signed field (symmetric about 0), the 99th percentile
+    for the 3-D vorticity's magnitude."""
     u = 0.1 * cfg.fluid.c0
     if field == "speed":
         values, unit, default = np.linalg.norm(state["vel"], axis=1), "m/s", (0.0, u)
@@ -34,10 +44,14 @@ def color_values(cfg, solver, state, field: str, value_range=None):
     elif field == "density":
         values, unit, default = state["rho"], "kg/m^3", (0.99 * cfg.fluid.rho0, 1.01 * cfg.fluid.rho0)
     else:
-        values, unit = solver.vorticity(), "1/s"
-        scale = float(np.percentile(np.abs(values), 99)) or 1.0
-        default = (-scale, scale) if cfg.dim == 2 else (0.0, scale)
-    return values, unit, value_range or default
+        if field == "vorticity":
+            values, unit, fallback = solver.vorticity(), "1/s", 1.0
+        else:
+            values, unit, fallback = state["vel"][:, "xyz".index(field[-1])].copy(), "m/s", u
+        scale = float(np.percentile(np.abs(values), 99)) or fallback
+        default = (-scale, scale) if signed(field, cfg.dim) else (0.0, scale)
+    colormap = "coolwarm" if signed(field, cfg.dim) else "viridis"
+    return values, unit, value_range or default, colormap
 
 
 def renderer_for(cfg, scene, window=None) -> FrameRenderer:
@@ -60,6 +74,10 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
     snaps = sorted(folder.glob("snapshots/snap_*.npz")) + sorted(folder.glob("snapshots/final.npz"))
     if not snaps:
         raise config.ConfigError(f"{folder}: no snapshots to draw (set output.snapshot_interval)")
+    if field not in color_fields(cfg.dim):
+        raise config.ConfigError(
+            f"--color-by {field}: the run is {cfg.dim}-D; one of {', '.join(color_fields(cfg.dim))}"
+        )
     scene, solver = solver_mod.make(cfg)
     renderer = renderer_for(cfg, scene)
     out = folder / f"frames_{field}"
@@ -70,13 +88,12 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
             echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
             continue
         solver.restore(data)
-        values, unit, vrange = color_values(cfg, solver, solver.arrays(), field, value_range)
+        values, unit, vrange, cmap = color_values(cfg, solver, solver.arrays(), field, value_range)
         if k == 0:
-            write_legend(out, field, unit, vrange, renderer.backend)
+            write_legend(out, field, unit, vrange, renderer.backend, cmap)
             value_range = vrange  # one range for the whole sequence
-        renderer.render(
-            solver.p.pos, solver.p.kind, values, vrange, out / f"frame_{k:05d}.png", field, unit, float(data["t"])
-        )
+        frame = out / f"frame_{k:05d}.png"
+        renderer.render(solver.p.pos, solver.p.kind, values, vrange, frame, field, unit, float(data["t"]), cmap)
         k += 1
     renderer.close()
     echo(f"{k} frames in {out}")

@@ -59,6 +59,10 @@ BAD = [  # (case text, fragments the message must contain)
     ("- just\n- a list\n", ["a case file must be a mapping of sections"]),
     (set_key(DAM, "precision", "f16"), ["precision: expected one of 'f32', 'f64', got 'f16'"]),
     (set_key(DAM, "output.color_range", [0, 1, 2]), ["output.color_range: expected [low, high]"]),
+    (
+        set_key(DAM, "output.color_by", "velocity_z"),
+        ["output.color_by: velocity_z is a 3-D field, the case has dim = 2"],
+    ),
     (set_key(DAM, "gravity", None), ["initial.type: 'hydrostatic' needs gravity"]),
     (set_key(DAM, "kernel.h_over_dx", 0.5), ["kernel.h_over_dx: expected a number >= 1", "got 0.5"]),
     (set_key(DAM, "params.a_over_dx", "9**9**9"), ["params.a_over_dx: '9**9**9' is too large a number"]),

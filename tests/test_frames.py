@@ -39,6 +39,22 @@ def test_frames_are_valid_and_not_blank(tmp_path, renderer):
     assert legend["renderer"] == renderer and legend["range"] == [0.0, 3.0]
 
 
+def test_a_signed_field_is_drawn_on_a_diverging_map_centred_at_zero(tmp_path):
+    """velocity_x: the cool-warm map (blue at the bar's low end, grey in its middle, red at its high end) over a
+    range symmetric about 0, stated in the legend."""
+    sets = ["output.color_by=velocity_x", "output.color_range=null", "output.renderer=gui"]
+    result = run_case("dam_break", tmp_path, *SMALL, *sets)
+    legend = json.loads((result.folder / "frames" / "legend.json").read_text())
+    low, high = legend["range"]
+    assert legend["colormap"] == "coolwarm" and high > 0 and low == -high
+    strip = read_png(sorted((result.folder / "frames").glob("frame_*.png"))[-1])[216:].astype(int)
+    bar = strip[:, 112:208]  # the bar's span
+    row = bar[np.argmax((np.ptp(bar, axis=-1) > 60).sum(axis=1))]  # its row: the one with most colour
+    blue, grey, red = row[3], row[48], row[93]  # measured (226, 229, 246), (245, 245, 245), (239, 196, 201): the
+    # bar's small circles blend with the white strip; viridis's middle is teal
+    assert blue[2] > blue[0] + 10 and red[0] > red[2] + 10 and np.ptp(grey) < 20
+
+
 def test_a_run_leaves_the_working_folder_as_it_found_it(tmp_path, monkeypatch):
     """GGUI writes imgui.ini into the working folder when its window closes: a run takes its own away and leaves
     one the folder had untouched."""

@@ -270,10 +270,9 @@ def output_cost(cfg, scene, solver) -> dict:
 
         def frame():
             state = solver.arrays()
-            values, unit, vrange = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
-            renderer.render(
-                solver.p.pos, solver.p.kind, values, vrange, Path(tmp) / "f.png", cfg.output.color_by, unit, 0.0
-            )
+            values, unit, vrange, cmap = color_values(cfg, solver, state, cfg.output.color_by, cfg.output.color_range)
+            field, path = cfg.output.color_by, Path(tmp) / "f.png"
+            renderer.render(solver.p.pos, solver.p.kind, values, vrange, path, field, unit, 0.0, cmap)
             renderer.flush()  # the whole cost of a frame, though a run overlaps the writing with its steps
 
         def snapshot():

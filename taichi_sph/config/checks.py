@@ -26,6 +26,8 @@ def validate(cfg: CaseConfig) -> None:
         _positive(cfg.time.dt, "time.dt")
     if cfg.output.diagnostics_every < 1:
         raise ConfigError(f"output.diagnostics_every: expected an integer >= 1, got {cfg.output.diagnostics_every}")
+    if cfg.output.color_by == "velocity_z" and n != 3:
+        raise ConfigError(f"output.color_by: velocity_z is a 3-D field, the case has dim = {n}")
     for key in ("frame_interval", "snapshot_interval"):
         if getattr(cfg.output, key) is not None:
             _positive(getattr(cfg.output, key), f"output.{key}")

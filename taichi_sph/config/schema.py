@@ -163,6 +163,9 @@ class TimeConfig:
     dt: A[Optional[float], "fixed time step (s); default adaptive"] = None
 
 
+COLOR_FIELDS = ("speed", "pressure", "density", "vorticity", "velocity_x", "velocity_y", "velocity_z")
+
+
 @dataclass
 class OutputConfig:
     frame_interval: A[Optional[float], "simulated seconds between PNG frames (null: none)"] = None
@@ -170,8 +173,12 @@ class OutputConfig:
     vtk: A[bool, "a ParaView .vtu beside every snapshot"] = True
     diagnostics_every: A[int, "steps between diagnostics rows (and blow-up checks)"] = 10
     progress_interval: A[float, "wall seconds between progress lines"] = 2.0
-    color_by: A[Literal["speed", "pressure", "density", "vorticity"], "field that colours the frames"] = "speed"
-    color_range: A[Optional[list[float]], "[low, high] of the colour map (default from c0)"] = None
+    color_by: A[Literal[COLOR_FIELDS], "field that colours the frames"] = "speed"
+    color_range: A[
+        Optional[list[float]],
+        "[low, high] of the colour map (default: from c0 for speed, pressure and density; for a signed field, "
+        "vorticity in 2-D and a velocity component, +-99th percentile of its magnitude, on a diverging map)",
+    ] = None
     image_size: A[list[int], "frame size (pixels)"] = field(default_factory=lambda: [800, 600])
     renderer: A[Literal["auto", "ggui", "gui"], "GGUI offscreen, Taichi's CPU ti.GUI, or GGUI where Vulkan exists"] = (
         "auto"
