@@ -22,7 +22,10 @@ geometry:
   walls:
     - {lo: [0.0, -layers * L / ny], hi: [nx * L / ny, 0.0]}
     - {lo: [0.0, L], hi: [nx * L / ny, L + layers * L / ny]}
-walls: {slip: no_slip}
+# the fluid's profile continued into the plates by a least-squares parabola (slip/no_slip_extrapolated.py): the
+# Adami dummy velocity 2 v_w - v_f~ adds wall drag that the continuum limit has not (Poiseuille at ny = 40, MG at
+# h = 3.5 dx: 1.18 % against 0.49 %)
+walls: {slip: no_slip_extrapolated}
 viscosity: {model: morris, nu: nu}
 reference: {U: F * L**2 / (8 * nu), L: L}
 probes: {channel: {flow: poiseuille, L: L}}

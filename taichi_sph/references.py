@@ -136,6 +136,25 @@ def poiseuille(y, t: float, F: float, nu: float, L: float, terms: int = 200):
     return u
 
 
+def duct(y, z, t: float, F: float, nu: float, a: float, terms: int = 40):
+    """Start-up of Poiseuille flow in a square duct 0 <= y, z <= a driven by the body force F along it (the
+    eigenfunction series of u_t = F + nu (u_yy + u_zz), u = 0 on the walls):
+    u = sum_(m, n odd) 16 F a^2 / (nu pi^4 m n (m^2 + n^2)) sin(m pi y / a) sin(n pi z / a) (1 - exp(-nu pi^2
+    (m^2 + n^2) t / a^2)); returns (u at the points, the flow rate Q = int u dy dz)."""
+    y, z = np.asarray(y, float)[..., None, None], np.asarray(z, float)[..., None, None]
+    m = np.arange(1, 2 * terms, 2, dtype=float)
+    m, n = m[:, None], m[None, :]
+    c = (
+        16.0
+        * F
+        * a**2
+        / (nu * np.pi**4 * m * n * (m**2 + n**2))
+        * (1.0 - np.exp(-nu * np.pi**2 * (m**2 + n**2) * t / a**2))
+    )
+    u = np.sum(c * np.sin(m * np.pi * y / a) * np.sin(n * np.pi * z / a), axis=(-2, -1))
+    return u, float(np.sum(c * 4.0 * a**2 / (np.pi**2 * m * n)))
+
+
 def couette(y, t: float, U: float, nu: float, L: float, terms: int = 200):
     """Start-up of plane Couette flow, plate y = L moving at U (Morris et al. 1997, eq. 22):
     u = U y / L + sum_n 2 U (-1)^n / (n pi) sin(n pi y / L) exp(-nu n^2 pi^2 t / L^2)."""

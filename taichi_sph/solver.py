@@ -123,7 +123,7 @@ class Solver:
             condition = None
         elif condition.NORMALS:
             normals = WallNormals(
-                physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid], physics.support
+                physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid], physics.support, cfg.dx
             )
         g = cfg.gravity if physics.has("gravity") else None
         return AdamiWalls(self.p, self.grid, self.kernel, self.eos, g, condition, normals, cfg.walls.tension)

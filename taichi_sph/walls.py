@@ -6,13 +6,21 @@ with p_w = max(p_w, 0) where the case's walls take no tension (``walls.tension: 
 sustain a negative pressure, and a spray particle in tension is not held to the wall by the wall's),
     v_f~ = sum_f v_f W_wf / sum_f W_wf,
 and the dummy velocity v~_w the viscous terms see, from v_w, v_f~ and the wall's normal n from the geometry
-(``WallNormals``) by the case's wall condition (``slip/``: no-slip, free-slip). The continuity equation sees the
-prescribed wall velocity v_w.
+(``WallNormals``) by the case's wall condition (``slip/``: no-slip, free-slip). A condition may instead take the
+fluid's velocity continued into the wall, v_c = v_w - a d_w + b d_w^2 at the wall particle's depth d_w, with a, b
+the weighted least-squares fit of v_f - v_w = a y + b y^2 to the fluid around the surface point nearest the wall
+particle (y: the height above the surface, held at >= dx / 2, a lattice's first row; weights W; linear, b = 0,
+where the fluid's heights do not pin down a curvature; the moving-least-squares interpolation of the ghost-fluid
+walls of Marrone et al. 2011, Comput. Methods Appl. Mech. Engrg. 200, 1526, taken at the wall itself). The
+continuity equation sees the prescribed wall velocity v_w.
 """
 
 import taichi as ti
 
 from .particles import FLUID, WALL
+
+WELL_POSED = 0.1  # the fit takes a curvature where its determinant is this share of m2 m4 or more (the first rows
+# of a lattice at h = 2 dx give 0.32; two rows weighted 1 : 1 give 0.04)
 
 
 @ti.data_oriented
@@ -27,7 +35,10 @@ class AdamiWalls:
         self.condition, self.has_dummy, self.normals = condition, condition is not None, normals
         dim, dtype = particles.dim, particles.dtype
         self.v_dummy = ti.Vector.field(dim, dtype, particles.n) if self.has_dummy else None
-        self.Sums = ti.types.struct(w=dtype, pw=dtype, rw=ti.types.vector(dim, dtype), vw=ti.types.vector(dim, dtype))
+        vector = ti.types.vector(dim, dtype)
+        self.Sums = ti.types.struct(w=dtype, pw=dtype, rw=vector, vw=vector)
+        self.has_fit = self.has_dummy and condition.CONTINUED
+        self.Fit = ti.types.struct(n=vector, v_wall=vector, m2=dtype, m3=dtype, m4=dtype, u1=vector, u2=vector)
 
     @ti.func
     def _gather(self, i, j, dr, r, acc: ti.template()):
@@ -65,10 +76,41 @@ class AdamiWalls:
     @ti.func
     def _dummy(self, i, v_fluid):
         v_wall = self.p.vel[i]
-        n = v_wall * 0.0
+        n, v_continued = v_wall * 0.0, v_wall
         if ti.static(self.condition.NORMALS):
-            n = self.normals.normal(self.p.pos[i])
-        return self.condition.dummy(v_wall, v_fluid, n)
+            n, depth = self.normals.surface(self.p.pos[i])
+            if ti.static(self.has_fit):
+                v_continued = self._continued(self.p.pos[i], v_wall, n, depth)
+        return self.condition.dummy(v_wall, v_fluid, n, v_continued)
+
+    @ti.func
+    def _moments(self, i, j, dr, r, fit: ti.template()):
+        """Fluid neighbour j of a surface point: its weighted moments of y (in dx) and of v_f - v_w."""
+        w = self.kernel.W(r)
+        y = ti.max(-dr.dot(fit.n) / self.normals.dx, 0.5)
+        u = self.p.vel[j] - fit.v_wall
+        fit.m2 += w * y * y
+        fit.m3 += w * y * y * y
+        fit.m4 += w * y * y * y * y
+        fit.u1 += w * y * u
+        fit.u2 += w * y * y * u
+
+    @ti.func
+    def _continued(self, x, v_wall, n, depth):
+        """v_c at a wall particle at x, depth below the surface point x + depth n (the module's formula)."""
+        zero = v_wall * 0.0
+        fit = self.Fit(n=n, v_wall=v_wall, m2=0.0, m3=0.0, m4=0.0, u1=zero, u2=zero)
+        self.grid.around(-1, x + depth * n, self.p.pos, (self._moments, None), fit)
+        v_c = v_wall
+        if fit.m2 > 0.0:
+            a, b = fit.u1 / fit.m2, zero
+            det = fit.m2 * fit.m4 - fit.m3 * fit.m3
+            if det > WELL_POSED * fit.m2 * fit.m4:
+                a = (fit.u1 * fit.m4 - fit.u2 * fit.m3) / det
+                b = (fit.u2 * fit.m2 - fit.u1 * fit.m3) / det
+            e = depth / self.normals.dx
+            v_c = v_wall - a * e + b * e * e
+        return v_c
 
     @ti.func
     def viscous_velocity(self, j):
@@ -84,8 +126,8 @@ class WallNormals:
     non-periodic axis where none has). The fluid's own centroid around a wall particle would tilt at a free surface
     (measured: a standing wave 59 % off)."""
 
-    def __init__(self, solids, periodic, fluid_boxes, support: float):
-        self.dim = len(periodic)
+    def __init__(self, solids, periodic, fluid_boxes, support: float, dx: float):
+        self.dim, self.dx = len(periodic), dx
         self.solids = tuple(
             (
                 tuple(map(float, s.lo)),
@@ -110,8 +152,9 @@ class WallNormals:
         return tuple(f for f in faces if wet(*f)) or tuple(faces)
 
     @ti.func
-    def normal(self, x):
-        n = x * 0.0
+    def surface(self, x):
+        """(n, d): the normal of the surface nearest x, and x's distance from it (its depth in the wall)."""
+        n, depth = x * 0.0, 0.0
         for k in ti.static(range(len(self.solids))):
             lo, hi, has_hollow, hollow, faces = ti.static(self.solids[k])
             inside = True
@@ -122,7 +165,8 @@ class WallNormals:
                     d = x * 0.0
                     for a in ti.static(range(self.dim)):
                         d[a] = ti.min(ti.max(x[a], hollow[0][a]), hollow[1][a]) - x[a]
-                    n = d / ti.max(d.norm(), 1e-30)
+                    depth = d.norm()
+                    n = d / ti.max(depth, 1e-30)
                 else:  # out of the nearest wet face
                     best = 1e30
                     for f in ti.static(faces):
@@ -132,7 +176,8 @@ class WallNormals:
                             best = gap
                             n = x * 0.0
                             n[a] = side
-        return n
+                    depth = best
+        return n, depth
 
 
 @ti.data_oriented

@@ -97,11 +97,13 @@ def test_a_registered_field_and_probe_run_and_measure_the_shear_decay(registered
 
 
 @ti.func
-def mirrored(v_wall, v_fluid, n):
+def mirrored(v_wall, v_fluid, n, v_continued):
     return 2.0 * v_wall - v_fluid
 
 
-STICKY = types.SimpleNamespace(MEANING="no-slip written anew", NORMALS=False, sees=lambda term: True, dummy=mirrored)
+STICKY = types.SimpleNamespace(
+    MEANING="no-slip written anew", NORMALS=False, CONTINUED=False, sees=lambda term: True, dummy=mirrored
+)
 
 
 def couette_steps(slip: str, n: int = 30):

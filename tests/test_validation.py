@@ -10,9 +10,12 @@ QUIET = "output.frame_interval=null"
 @pytest.mark.parametrize(
     "case, overrides, bound",
     [
-        # steady-state profile error / u_max; measured 1.2 % (Poiseuille) and 0.11 % (Couette) at ny = 20
-        ("poiseuille", ["params.ny=20", "params.nx=12"], 0.02),
-        ("couette", ["params.ny=20", "params.nx=12"], 0.01),
+        # steady-state profile error / u_max with the profile continued into the walls (no_slip_extrapolated);
+        # measured 0.078 % (Poiseuille) and 0.0009 % (Couette) at ny = 20, 1.2 % and 0.11 % with Adami's
+        # 2 v_w - v_f~; the square duct (3-D) 1.15 % at ny = 10 (6.2 % with Adami's)
+        ("poiseuille", ["params.ny=20", "params.nx=12"], 0.005),
+        ("couette", ["params.ny=20", "params.nx=12"], 0.001),
+        ("poiseuille_duct", ["params.ny=10"], 0.02),
     ],
 )
 def test_channel_start_up_against_the_series_solution(tmp_path, case, overrides, bound):

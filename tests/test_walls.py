@@ -5,6 +5,7 @@ budget."""
 import numpy as np
 import pytest
 
+from taichi_sph.advise import overrides
 from taichi_sph.case import load as load_case
 from taichi_sph.output import read_csv
 from taichi_sph.particles import FLUID
@@ -174,7 +175,8 @@ def test_a_moving_wall_does_work_and_the_fluid_dissipates_it(tmp_path):
 )
 def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, points, normals):
     """The normal a free-slip wall mirrors the velocity about: a tank's shell to its inside (diagonal in a
-    corner), a plate out of its wet face. Points in units of the fluid's extent beyond its box."""
+    corner), a plate out of its wet face; and the point's depth below that surface. Points in units of the fluid's
+    extent beyond its box, one dx beyond it where outside."""
     import taichi as ti
 
     from taichi_sph.resolved import resolve
@@ -185,17 +187,48 @@ def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, 
     lo, hi = np.min([b.lo for b in cfg.geometry.fluid], axis=0), np.max([b.hi for b in cfg.geometry.fluid], axis=0)
     x = lo + (hi - lo) * np.asarray(points, float)
     x = np.where(np.asarray(points) < 0, lo - cfg.dx, np.where(np.asarray(points) > 1, hi + cfg.dx, x))
-    walls = WallNormals(phys.solids, phys.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid], phys.support)
-    out = np.zeros_like(x)
+    walls = WallNormals(phys.solids, phys.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid], phys.support, cfg.dx)
+    out, depth = np.zeros_like(x), np.zeros(len(x))
 
     @ti.kernel
-    def at(x: ti.types.ndarray(), out: ti.types.ndarray()):
+    def at(x: ti.types.ndarray(), out: ti.types.ndarray(), depth: ti.types.ndarray()):
         for k in range(x.shape[0]):
-            n = walls.normal(ti.Vector([x[k, 0], x[k, 1]]))
-            out[k, 0], out[k, 1] = n[0], n[1]
+            n, d = walls.surface(ti.Vector([x[k, 0], x[k, 1]]))
+            out[k, 0], out[k, 1], depth[k] = n[0], n[1], d
 
-    at(x, out)
+    at(x, out, depth)
     np.testing.assert_allclose(out, normals, atol=1e-6)
+    outside = (np.asarray(points) < 0) | (np.asarray(points) > 1)
+    np.testing.assert_allclose(depth, cfg.dx * np.linalg.norm(outside, axis=1), rtol=1e-6)
+
+
+@pytest.mark.parametrize("model", ["morris", "monaghan_gingold"])
+def test_the_extrapolated_no_slip_wall_continues_a_parabolic_profile_exactly(model):
+    """A shear flow u = A y + B y^2 between plates (the Poiseuille case, at the model's h: 4 and 7 wall rows): with
+    ``no_slip_extrapolated`` the dummy velocity of every wall particle a fluid particle reaches is the profile
+    itself at its height below the plate (a parabola is what the fit holds), to round-off; Adami's 2 v_w - v_f~
+    is the fluid's velocity a mean support's height up, mirrored (measured: 1.40 and 2.41 times the profile's
+    value half a row into the wall at h = 2 and 3.5 dx)."""
+    sets = overrides(CASES / "poiseuille.yaml", "ny", 20, model)
+    dummies = {}
+    for slip in ("no_slip", "no_slip_extrapolated"):
+        cfg = load_case(CASES / "poiseuille.yaml", sets + [f"walls.slip={slip}"])
+        _, solver = make_solver(cfg)
+        state = solver.arrays()
+        L, dx = cfg.params["L"], cfg.dx
+        y = state["pos"][:, 1]
+        below = np.where(y < 0.5 * L, y, L - y)  # the height above the nearer plate (< 0 in the wall)
+        u = 5.0 * below / L - 4.0 * (below / L) ** 2
+        state["vel"][:, 0] = np.where(state["kind"] == FLUID, u, 0.0)
+        solver.state.put(state)
+        solver.rates()
+        seen = (state["kind"] != FLUID) & (-below < solver.kernel.support - 0.51 * dx)  # a fluid row in reach
+        dummies[slip] = (solver.walls.v_dummy.to_numpy()[seen, 0], u[seen], below[seen] / dx)
+    v, exact, depth = dummies["no_slip_extrapolated"]
+    np.testing.assert_allclose(v, exact, atol=1e-5 * np.abs(exact).max())  # f32
+    v, exact, depth = dummies["no_slip"]
+    first = np.abs(depth + 0.5) < 0.01
+    assert np.all(np.abs(v[first] / exact[first]) > 1.3)
 
 
 def test_a_fluid_compressed_twice_over_stops_the_run_with_its_message(taichi_cpu):

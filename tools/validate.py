@@ -60,6 +60,7 @@ CHECKS = [
         "poiseuille", "poiseuille", "profile_error_final", 0.01, [], ["params.ny=80", "params.nx=24"], resolution="ny"
     ),
     Check("couette", "couette", "profile_error_final", 0.01, [], ["params.ny=80", "params.nx=24"], resolution="ny"),
+    Check("poiseuille_duct", "poiseuille_duct", "profile_error_final", 0.02, ["params.ny=12"], [], resolution="ny"),
     Check(
         "dam_break",
         "dam_break",
@@ -265,6 +266,15 @@ def plot_row(row, report: Path) -> Path | None:
         ax.plot(prof["y"] * 1e3, prof["u_exact"], "k-", label="series solution")
         ax.plot(prof["y"] * 1e3, prof["u"], "o", mfc="none", label="taichi-sph (row means)")
         ax.set_xlabel("y (mm)"), ax.set_ylabel("u (m/s)")
+    elif case == "poiseuille_duct":
+        prof = read_csv(folder / "profile.csv")
+        across = np.where(
+            np.abs(prof["z"] - prof["z"].mean()) < np.abs(prof["y"] - prof["y"].mean()), prof["y"], prof["z"]
+        )
+        order = np.argsort(across)
+        ax.plot(across[order] * 1e3, prof["u_exact"][order], "k-", label="series solution")
+        ax.plot(across * 1e3, prof["u"], "o", mfc="none", label="taichi-sph (line means, both centre planes)")
+        ax.set_xlabel("y or z (mm)"), ax.set_ylabel("u (m/s)")
     elif case in ("taylor_green", "abc_flow"):
         tg = read_csv(folder / f"{case}.csv")
         e0 = tg["kinetic"][0]

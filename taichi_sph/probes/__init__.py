@@ -11,6 +11,7 @@ from . import (
     acoustic_decay,
     channel,
     channel_decay,
+    duct,
     elliptical_drop,
     extensional,
     front,
@@ -33,6 +34,7 @@ REGISTRY = {
     "pressure": pressure,
     "height": height,
     "abc_flow": abc_flow,
+    "duct": duct,
 }
 
 INTERVAL = A[

@@ -4,17 +4,20 @@ A module has:
 
 - ``MEANING``: its line of the guide's table;
 - ``NORMALS``: whether it needs the wall's normal n (``walls.WallNormals``, from the geometry);
+- ``CONTINUED``: whether it needs v_c, the fluid's velocity continued into the wall to the wall particle
+  (``walls.py``; needs ``NORMALS``);
 - ``sees(term) -> bool``: whether a viscous term (``viscosity/base.py``) interacts with these walls;
-- ``dummy(v_wall, v_fluid, n)``: a ``ti.func``, the dummy velocity v~_w of a wall particle moving at v_wall.
+- ``dummy(v_wall, v_fluid, n, v_continued)``: a ``ti.func``, the dummy velocity v~_w of a wall particle moving at
+  v_wall.
 
 The schema's choices and the guide's table are derived from this one line.
 """
 
 from ..viscosity import ADDONS as VISCOUS_ADDONS
 from ..viscosity import REGISTRY as VISCOUS_MODELS
-from . import free_slip, no_slip
+from . import free_slip, no_slip, no_slip_extrapolated
 
-REGISTRY = {"no_slip": no_slip, "free_slip": free_slip}
+REGISTRY = {"no_slip": no_slip, "free_slip": free_slip, "no_slip_extrapolated": no_slip_extrapolated}
 
 
 def table() -> str:

@@ -2,6 +2,7 @@ import taichi as ti
 
 MEANING = "v~_w = v_f~ + 2 ((v_w - v_f~) . n) n: the normal velocity mirrored only, an impermeable wall without shear"
 NORMALS = True
+CONTINUED = False
 
 
 def sees(term) -> bool:
@@ -9,5 +10,5 @@ def sees(term) -> bool:
 
 
 @ti.func
-def dummy(v_wall, v_fluid, n):
+def dummy(v_wall, v_fluid, n, v_continued):
     return v_fluid + 2.0 * (v_wall - v_fluid).dot(n) * n

@@ -2,6 +2,7 @@ import taichi as ti
 
 MEANING = "v~_w = 2 v_w - v_f~: the velocity mirrored about the wall's, v = v_w on the surface"
 NORMALS = False
+CONTINUED = False
 
 
 def sees(term) -> bool:
@@ -9,5 +10,5 @@ def sees(term) -> bool:
 
 
 @ti.func
-def dummy(v_wall, v_fluid, n):
+def dummy(v_wall, v_fluid, n, v_continued):
     return 2.0 * v_wall - v_fluid
