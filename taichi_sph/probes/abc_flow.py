@@ -10,7 +10,7 @@ import numpy as np
 
 from ..initial import abc_flow
 from ..particles import FLUID
-from .base import growth_rate, log_with_rows
+from .base import AgainstExactFlow
 
 KEY = A[bool, "velocity errors and decay rate against the exact ABC flow (abc_flow.csv)"]
 DEFAULT = False
@@ -22,34 +22,17 @@ def requires(cfg, physics):
     return None
 
 
-class Probe:
+class Probe(AgainstExactFlow):
     def __init__(self, cfg, solver, folder, resume):
         lo, hi = solver.domain
         self.k, self.lo, self.abc = 2.0 * math.pi / (hi[0] - lo[0]), lo, abc_flow.coefficients(cfg)
-        self.rate = solver.physics.effective.nu * self.k**2
-        self.log, self.rows = log_with_rows(folder / "abc_flow.csv", resume)
+        super().__init__(folder / "abc_flow.csv", resume, solver.physics.effective.nu * self.k**2)
         self.scale = None  # the exact field's largest |v| at t = 0 on the particles
 
-    def record(self, t, row, state):
+    def error(self, t, state):
         fluid = state["kind"] == FLUID
         exact = abc_flow.velocity(state["pos"][fluid] - self.lo, self.k, self.abc)
         if self.scale is None:
             self.scale = float(np.linalg.norm(exact, axis=1).max())
         decay = math.exp(-self.rate * t)
-        err = np.linalg.norm(state["vel"][fluid] - exact * decay, axis=1) / (self.scale * decay)
-        entry = {"t": t, "l1": float(err.mean()), "linf": float(err.max()), "kinetic": row["kinetic"]}
-        self.rows.append(entry)
-        self.log.write(entry)
-
-    def finish(self):
-        self.log.close()
-        t = np.array([r["t"] for r in self.rows])
-        e = np.array([r["kinetic"] for r in self.rows])
-        fitted = -0.5 * growth_rate(t, e)
-        return {
-            "l1_velocity_error": self.rows[-1]["l1"],
-            "linf_velocity_error": self.rows[-1]["linf"],
-            "decay_rate_fitted": float(fitted),
-            "decay_rate_exact": self.rate,
-            "decay_rate_relative_error": float(abs(fitted - self.rate) / self.rate),
-        }
+        return np.linalg.norm(state["vel"][fluid] - exact * decay, axis=1) / (self.scale * decay)

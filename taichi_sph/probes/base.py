@@ -66,3 +66,32 @@ class GaugeLog:
     def finish(self):
         self.log.close()
         return {}
+
+
+class AgainstExactFlow:
+    """A probe of a flow whose exact velocity decays at ``rate`` (taylor_green.py, abc_flow.py): at each row the L1
+    and Linf of the per-particle ``error(t, state)`` (a subclass's), written to ``path``; at the end those of the
+    last row, and the decay rate of the kinetic energy fitted over the run (exp(-2 rate t)) against ``rate``."""
+
+    def __init__(self, path, resume: bool, rate: float):
+        self.rate = rate
+        self.log, self.rows = log_with_rows(path, resume)
+
+    def record(self, t, row, state):
+        err = self.error(t, state)
+        entry = {"t": t, "l1": float(err.mean()), "linf": float(err.max()), "kinetic": row["kinetic"]}
+        self.rows.append(entry)
+        self.log.write(entry)
+
+    def finish(self):
+        self.log.close()
+        t = np.array([r["t"] for r in self.rows])
+        e = np.array([r["kinetic"] for r in self.rows])
+        fitted = -0.5 * growth_rate(t, e)
+        return {
+            "l1_velocity_error": self.rows[-1]["l1"],
+            "linf_velocity_error": self.rows[-1]["linf"],
+            "decay_rate_fitted": float(fitted),
+            "decay_rate_exact": self.rate,
+            "decay_rate_relative_error": float(abs(fitted - self.rate) / self.rate),
+        }
