@@ -70,7 +70,10 @@ BAD = [  # (case text, fragments the message must contain)
     (set_key(DAM, "output.diagnostics_every", 0), ["output.diagnostics_every: expected an integer >= 1, got 0"]),
     (set_key(DAM, "output.diagnostics_every", 2.5), ["output.diagnostics_every: expected an integer, got 2.5"]),
     (set_key(DAM, "dx", "a / b"), ["dx: 'a / b' is not a number, and 'b' is not a name in params"]),
-    (set_key(DAM, "walls.slip", "sticky"), ["walls.slip: expected one of 'no_slip', 'free_slip', got 'sticky'"]),
+    (
+        set_key(DAM, "walls.slip", "sticky"),
+        ["walls.slip: expected one of 'no_slip', 'free_slip', 'no_slip_extrapolated', got 'sticky'"],
+    ),
 ]
 
 
