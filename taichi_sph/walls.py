@@ -19,8 +19,8 @@ import taichi as ti
 
 from .particles import FLUID, WALL
 
-WELL_POSED = 0.1  # the fit takes a curvature where its determinant is this share of m2 m4 or more (the first rows
-# of a lattice at h = 2 dx give 0.32; two rows weighted 1 : 1 give 0.04)
+WELL_POSED = 0.1  # the fit takes a curvature where its determinant is this share of m2 m4 or more (a full lattice
+# above the surface gives 0.137 at h = 2 dx and 0.131 at 3.5 dx; two rows weighted 1 : 1 give 0.044)
 
 
 @ti.data_oriented
