@@ -45,7 +45,7 @@ def test_abc_rates_converge_to_the_exact_material_acceleration():
 
 def test_abc_run_follows_the_exact_decay(tmp_path):
     """A short run at nx = 12 to t = 0.2 / (nu k^2): the velocity stays on the decaying exact field (measured: L1
-    0.90 %; the field without its decay, exp(-0.2), is 18 % off, and a decay rate 15 % off is 3 % off)."""
+    0.90 %; a field that did not decay would be off by e^0.2 - 1 = 22 % of its own speed everywhere)."""
     result = run_case("abc_flow", tmp_path, "params.nx=12", "time.end=0.2", "output.frame_interval=null")
     m = result.metrics
     assert m["decay_rate_exact"] == pytest.approx(1.0)  # nu k^2 at Re = 1
