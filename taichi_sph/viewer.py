@@ -43,6 +43,7 @@ class Viewer:
         self.gui = self.window.get_gui()
         self.field = cfg.output.color_by
         self.paused, self.shot_count, self.rate = False, 0, 0.0
+        self.colour_unit, self.colour_range = "", (0.0, 1.0)  # of the frame drawn last, for the panel
         self._start(cfg)
 
     def _start(self, cfg) -> None:
@@ -101,7 +102,9 @@ class Viewer:
         d = self.diag
         energy = d["kinetic"] + d["potential"] + d["internal"]
         with self.gui.sub_window("taichi-sph", 0.0, 0.0, 0.6, 0.3) as w:
-            w.text(f"{self.cfg.name}: {self.cfg.viscosity.model}, colour: {self.field}")
+            low, high = self.colour_range
+            w.text(f"{self.cfg.name}: {self.cfg.viscosity.model}")
+            w.text(f"colour: {self.field} ({self.colour_unit}), bar {low:.3g} .. {high:.3g}")
             w.text(f"t = {d['t']:.4f} s   step {d['step']}" + ("   PAUSED" if self.paused else ""))
             w.text(f"dt = {d['dt']:.3g} s ({d['dt_limit']})   {self.rate:.3g} particle-steps/s")
             w.text(f"E_kin + E_pot + E_int = {energy:.5g} J, dissipated {d['dissipated']:.3g} J")
@@ -124,14 +127,14 @@ class Viewer:
             if not self.paused:
                 self._advance()
             state = self.solver.arrays()
-            values, _, vrange, cmap = color_values(
+            values, self.colour_unit, self.colour_range, cmap = color_values(
                 self.cfg,
                 self.solver,
                 state,
                 self.field,
                 self.cfg.output.color_range if self.field == self.cfg.output.color_by else None,
             )
-            self.renderer.draw(self.solver.p.pos, self.solver.p.kind, values, vrange, cmap)
+            self.renderer.draw(self.solver.p.pos, self.solver.p.kind, values, self.colour_range, cmap)
             self._panel()
             if self._screenshot:
                 self.shots.mkdir(parents=True, exist_ok=True)
