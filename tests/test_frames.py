@@ -13,14 +13,20 @@ from png import read_png
 SMALL = ["params.a_over_dx=10", "time.end=0.02", "output.frame_interval=0.01", "output.image_size=[320, 240]"]
 
 
-@pytest.mark.parametrize("renderer", ["ggui", "gui"])
-def test_frames_are_valid_and_not_blank(tmp_path, renderer):
+def run_frames(tmp_path, *overrides):
+    """The small dam break with frames; skipped where GGUI is asked for and there is no Vulkan (CI installs Mesa's
+    software Vulkan)."""
     try:
-        result = run_case("dam_break", tmp_path, *SMALL, f"output.renderer={renderer}")
+        return run_case("dam_break", tmp_path, *SMALL, *overrides)
     except RuntimeError as err:
-        if "Vulkan" in str(err) and not os.environ.get("CI"):  # CI installs Mesa's software Vulkan
+        if "Vulkan" in str(err) and not os.environ.get("CI"):
             pytest.skip(f"no Vulkan driver here: {err}")
         raise
+
+
+@pytest.mark.parametrize("renderer", ["ggui", "gui"])
+def test_frames_are_valid_and_not_blank(tmp_path, renderer):
+    result = run_frames(tmp_path, f"output.renderer={renderer}")
     frames = sorted((result.folder / "frames").glob("frame_*.png"))
     assert len(frames) == 3
     for frame in frames:
@@ -59,10 +65,10 @@ def test_a_run_leaves_the_working_folder_as_it_found_it(tmp_path, monkeypatch):
     """GGUI writes imgui.ini into the working folder when its window closes: a run takes its own away and leaves
     one the folder had untouched."""
     monkeypatch.chdir(tmp_path)
-    run_case("dam_break", tmp_path / "first", *SMALL, "output.renderer=ggui")
+    run_frames(tmp_path / "first", "output.renderer=ggui")
     assert not (tmp_path / "imgui.ini").exists()
     (tmp_path / "imgui.ini").write_text("[Window][another program's]\n")
-    run_case("dam_break", tmp_path / "second", *SMALL, "output.renderer=ggui")
+    run_frames(tmp_path / "second", "output.renderer=ggui")
     assert (tmp_path / "imgui.ini").read_text() == "[Window][another program's]\n"
 
 
