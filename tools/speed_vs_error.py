@@ -168,6 +168,10 @@ def main():
             ap.error(f"--case {name}: give --resolutions")
         rows = sweep(path, param, metric, args.models, resolutions, args.h_over_dx, args.plain, out)
         stem = path.stem
+        if not rows:  # every point stopped (each printed its line): no curve to write
+            print(f"{stem}: no run reached its end; no curves")
+            page.append(f"## {stem}: {metric}\n\nNo run reached its end.\n")
+            continue
         with open(out / f"{stem}.csv", "w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(COLUMNS))
             writer.writeheader()
