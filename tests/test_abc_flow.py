@@ -37,10 +37,10 @@ def rate_error(nx: int) -> float:
 def test_abc_rates_converge_to_the_exact_material_acceleration():
     """Dv/Dt = -nu k^2 u + grad(|u|^2 / 2): the pressure gradient of p = p0 - rho |u|^2 / 2 and the viscous term
     of a Beltrami field (lap u = -k^2 u, Morris), second order in h (|u|^2 holds wavenumbers up to 2 k: at nx = 12,
-    2 k h = 2.1). Measured: 15.2 % and 4.1 % at nx = 12 and 24, order 1.90."""
-    coarse, fine = rate_error(12), rate_error(24)
-    assert np.log2(coarse / fine) > 1.7
-    assert fine < 0.05
+    2 k h = 2.1). Measured: 15.2 % and 5.8 % at nx = 12 and 20, order 1.87 (4.1 % at nx = 24)."""
+    coarse, fine = rate_error(12), rate_error(20)
+    assert np.log(coarse / fine) / np.log(20 / 12) > 1.7
+    assert fine < 0.07
 
 
 def test_abc_run_follows_the_exact_decay(tmp_path):

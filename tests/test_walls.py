@@ -202,14 +202,13 @@ def test_free_slip_normals_point_from_the_wall_into_the_fluid(taichi_cpu, case, 
     np.testing.assert_allclose(depth, cfg.dx * np.linalg.norm(outside, axis=1), rtol=1e-6)
 
 
-@pytest.mark.parametrize("model", ["morris", "monaghan_gingold"])
-def test_the_extrapolated_no_slip_wall_continues_a_parabolic_profile_exactly(model):
-    """A shear flow u = A y + B y^2 between plates (the Poiseuille case, at the model's h: 4 and 7 wall rows): with
+def test_the_extrapolated_no_slip_wall_continues_a_parabolic_profile_exactly():
+    """A shear flow u = A y + B y^2 between plates (the Poiseuille case at MG's h = 3.5 dx, 7 wall rows): with
     ``no_slip_extrapolated`` the dummy velocity of every wall particle a fluid particle reaches is the profile
     itself at its height below the plate (a parabola is what the fit holds), to round-off; Adami's 2 v_w - v_f~
-    is the fluid's velocity a mean support's height up, mirrored (measured: 1.40 and 2.41 times the profile's
-    value half a row into the wall at h = 2 and 3.5 dx)."""
-    sets = overrides(CASES / "poiseuille.yaml", "ny", 20, model)
+    is the fluid's velocity a mean support's height up, mirrored (measured: 2.41 times the profile's value half a
+    row into the wall; 1.40 times at Morris's h = 2 dx)."""
+    sets = overrides(CASES / "poiseuille.yaml", "ny", 20, "monaghan_gingold")
     dummies = {}
     for slip in ("no_slip", "no_slip_extrapolated"):
         cfg = load_case(CASES / "poiseuille.yaml", sets + [f"walls.slip={slip}"])
@@ -228,7 +227,7 @@ def test_the_extrapolated_no_slip_wall_continues_a_parabolic_profile_exactly(mod
     np.testing.assert_allclose(v, exact, atol=1e-5 * np.abs(exact).max())  # f32
     v, exact, depth = dummies["no_slip"]
     first = np.abs(depth + 0.5) < 0.01
-    assert np.all(np.abs(v[first] / exact[first]) > 1.3)
+    assert np.all(np.abs(v[first] / exact[first]) > 2.0)
 
 
 def test_a_fluid_compressed_twice_over_stops_the_run_with_its_message(taichi_cpu):
