@@ -10,7 +10,7 @@ from . import case, config
 from .backend import ARCHS, BackendError
 from .output import OutputError
 from .viscosity import samples
-from .visuals import COLOR_FIELDS
+from .config.schema import COLOR_FIELDS
 
 
 def _case_args(p, optional: bool = False):

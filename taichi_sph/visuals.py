@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from . import case, config, output
-from .config.schema import COLOR_FIELDS
+from .config.schema import color_fields
 from . import solver as solver_mod
 from .render import FrameRenderer, write_legend
 
@@ -20,11 +20,6 @@ def view_box(cfg, scene):
     lo, hi = scene.pos.min(axis=0), scene.pos.max(axis=0)
     margin = 0.05 * (hi - lo).max()
     return lo - margin, hi + margin
-
-
-def color_fields(dim: int) -> tuple:
-    """The fields a frame of a case of dimension ``dim`` may be coloured by."""
-    return tuple(f for f in COLOR_FIELDS if f != "velocity_z" or dim == 3)
 
 
 def signed(field: str, dim: int) -> bool:

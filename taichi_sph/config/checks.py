@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..initial import REGISTRY as INITIAL_FIELDS
 from ..viscosity import ADDONS as VISCOSITY_ADDONS
 from ..viscosity import REGISTRY as VISCOSITY_MODELS
-from .schema import CaseConfig, ConfigError
+from .schema import CaseConfig, ConfigError, color_fields
 
 
 def validate(cfg: CaseConfig) -> None:
@@ -26,8 +26,8 @@ def validate(cfg: CaseConfig) -> None:
         _positive(cfg.time.dt, "time.dt")
     if cfg.output.diagnostics_every < 1:
         raise ConfigError(f"output.diagnostics_every: expected an integer >= 1, got {cfg.output.diagnostics_every}")
-    if cfg.output.color_by == "velocity_z" and n != 3:
-        raise ConfigError(f"output.color_by: velocity_z is a 3-D field, the case has dim = {n}")
+    if cfg.output.color_by not in color_fields(n):
+        raise ConfigError(f"output.color_by: {cfg.output.color_by} is a 3-D field, the case has dim = {n}")
     for key in ("frame_interval", "snapshot_interval"):
         if getattr(cfg.output, key) is not None:
             _positive(getattr(cfg.output, key), f"output.{key}")

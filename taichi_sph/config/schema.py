@@ -166,6 +166,11 @@ class TimeConfig:
 COLOR_FIELDS = ("speed", "pressure", "density", "vorticity", "velocity_x", "velocity_y", "velocity_z")
 
 
+def color_fields(dim: int) -> tuple:
+    """The fields a frame of a case of dimension ``dim`` may be coloured by (velocity_z in 3-D only)."""
+    return tuple(f for f in COLOR_FIELDS if f != "velocity_z" or dim == 3)
+
+
 @dataclass
 class OutputConfig:
     frame_interval: A[Optional[float], "simulated seconds between PNG frames (null: none)"] = None

@@ -68,6 +68,13 @@ class GaugeLog:
         return {}
 
 
+def binned_means(index, size: int, *values):
+    """The particle count of each bin (0 <= index < size) and the mean of each of ``values`` over a bin's particles
+    (0 where it has none)."""
+    count = np.bincount(index, minlength=size)
+    return count, [np.bincount(index, v, minlength=size) / np.maximum(count, 1) for v in values]
+
+
 class AgainstExactFlow:
     """A probe of a flow whose exact velocity decays at ``rate`` (taylor_green.py, abc_flow.py): at each row the L1
     and Linf of the per-particle ``error(t, state)`` (a subclass's), written to ``path``; at the end those of the

@@ -10,6 +10,7 @@ import numpy as np
 
 from .. import output, references
 from ..particles import FLUID
+from .base import binned_means
 
 
 @dataclass
@@ -56,11 +57,9 @@ class Probe:
     def record(self, t, row, state):
         fluid = state["kind"] == FLUID
         y, u = state["pos"][fluid, 1], state["vel"][fluid, 0]
-        rows = np.clip(np.floor(y / self.dx).astype(int), 0, int(round(self.L / self.dx)) - 1)
-        count = np.bincount(rows)
-        keep = count > 0
-        y_mean = (np.bincount(rows, y) / np.maximum(count, 1))[keep]
-        u_mean = (np.bincount(rows, u) / np.maximum(count, 1))[keep]
+        n_rows = int(round(self.L / self.dx))
+        count, means = binned_means(np.clip(np.floor(y / self.dx).astype(int), 0, n_rows - 1), n_rows, y, u)
+        y_mean, u_mean = (m[count > 0] for m in means)
         u_exact = self.exact(y_mean, t)
         error = float(np.max(np.abs(u_mean - u_exact)) / self.u_max)
         self.errors.append(error)

@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import output, references
 from ..particles import FLUID
+from .base import binned_means
 
 
 @dataclass
@@ -49,8 +50,7 @@ class Probe:
         cells = int(round(self.a / self.dx))
         j, k = (np.clip(np.floor(pos[:, d] / self.dx).astype(int), 0, cells - 1) for d in (1, 2))
         line = j * cells + k  # the line of particles along x through (j, k)
-        count = np.bincount(line, minlength=cells * cells)
-        mean = [np.bincount(line, w, minlength=cells * cells) / np.maximum(count, 1) for w in (pos[:, 1], pos[:, 2], u)]
+        count, mean = binned_means(line, cells * cells, pos[:, 1], pos[:, 2], u)
         middle = cells // 2
         centre = (count > 0) & (
             (np.arange(cells * cells) // cells == middle) | (np.arange(cells * cells) % cells == middle)
