@@ -41,11 +41,21 @@ def parser() -> argparse.ArgumentParser:
     view = sub.add_parser("view", help="run a case live in a window (keys: space n r c m s q)")
     _case_args(view)
     view.add_argument("--shots", default=".", help="folder for screenshots (key s)")
+    view.add_argument(
+        "--benchmark",
+        type=int,
+        metavar="N",
+        help="run N frames with no input, print frames/s, steps/frame and particle-steps/s, and exit",
+    )
     fr = sub.add_parser("frames", help="re-render a run's snapshots with another colouring (and an MP4)")
     fr.add_argument("run_dir")
     fr.add_argument("--color-by", default="vorticity", choices=COLOR_FIELDS)
     fr.add_argument("--range", type=float, nargs=2, metavar=("LOW", "HIGH"))
-    fr.add_argument("--mp4", action="store_true", help="assemble frames_<field>/<field>.mp4 where ffmpeg exists")
+    fr.add_argument(
+        "--mp4",
+        action="store_true",
+        help="assemble frames_<field>/<field>.mp4 (ffmpeg on the PATH or from the extra movie)",
+    )
     ver = sub.add_parser("verify", help="apply each viscous term to an analytic field: error table with orders")
     ver.add_argument("--dim", type=int, nargs="+", default=[2], choices=[2, 3])
     ver.add_argument("--models", nargs="+", help=f"default: all ({', '.join(samples())})")
@@ -86,7 +96,8 @@ def main(argv=None) -> int:
         if args.command == "view":
             from .viewer import Viewer
 
-            Viewer(_load(args), Path(args.shots), echo=lambda text: print(text, flush=True)).run()
+            viewer = Viewer(_load(args), Path(args.shots), echo=lambda text: print(text, flush=True))
+            viewer.benchmark(args.benchmark) if args.benchmark else viewer.run()
             return 0
         if args.command == "frames":
             from .visuals import rerender

@@ -10,11 +10,13 @@ from dataclasses import dataclass
 
 import taichi as ti
 
+from .live import Range
 from .running import Running
 
 LIMITS = ("cfl", "viscous", "force", "neighbours", "fixed")  # what sets dt
 EXTREMES = ("max_speed", "max_acceleration")  # what the rule reads, by name: extremes[EXTREME["max_speed"]]
 EXTREME = {name: k for k, name in enumerate(EXTREMES)}
+LIVE = {"cfl": Range(0.05, 0.5)}  # time.cfl
 
 
 @dataclass(frozen=True)
@@ -38,9 +40,11 @@ def raise_to(target: ti.template(), k: ti.template(), value):
 class StepClock:
     def __init__(self, cfg, physics, margin: float, dtype, real, compensated: bool):
         """margin: the cells' margin (neighbors.CellGrid); real: the type of t and of t_stop."""
-        self.h, self.c0, self.cfl, self.force_factor = cfg.h, cfg.fluid.c0, cfg.time.cfl, cfg.time.force_factor
+        self.h, self.c0, self.force_factor = cfg.h, cfg.fluid.c0, cfg.time.force_factor
         self.has_fixed_dt, self.margin, self.dtype = physics.has("fixed_dt"), margin, dtype
-        self.viscous_dt = physics.viscous_dt or 0.0  # 0: no viscous limit
+        self.has_viscous_limit = physics.viscous_dt is not None
+        self.cfl = ti.field(dtype, ())  # time.cfl and the viscous limit: values, so a running case may change them
+        self.viscous_dt = ti.field(dtype, ())
         self.extremes = ti.field(dtype, len(EXTREMES))  # over fluid, at the end of the last step
         self.time = Running(real, compensated)  # t
         self.t_stop = ti.field(real, ())  # no step goes past it (the next output time or the end)
@@ -50,7 +54,11 @@ class StepClock:
         self.step_count = ti.field(ti.i32, ())
         self.lands = ti.field(ti.i32, ())  # 1: this step lands on t_stop
 
-    def fix(self, cfg) -> None:
+    def fix(self, cfg, physics) -> None:
+        """The rule's values from the case and what it resolves to (resolved.py)."""
+        self.cfl[None] = cfg.time.cfl
+        if self.has_viscous_limit:
+            self.viscous_dt[None] = physics.viscous_dt
         if self.has_fixed_dt:
             self.dt_fixed[None] = cfg.time.dt
 
@@ -65,9 +73,9 @@ class StepClock:
         else:
             vmax = self.extremes[ti.static(EXTREME["max_speed"])]
             amax = self.extremes[ti.static(EXTREME["max_acceleration"])]
-            dt = self.cfl * self.h / (self.c0 + vmax)
-            if ti.static(self.viscous_dt > 0.0):
-                viscous = self.viscous_dt
+            dt = self.cfl[None] * self.h / (self.c0 + vmax)
+            if ti.static(self.has_viscous_limit):
+                viscous = self.viscous_dt[None]
                 if viscous < dt:
                     dt, limit = viscous, ti.static(LIMITS.index("viscous"))
             if amax > 0:

@@ -63,9 +63,13 @@ def shade(s, diverging):
 
 @ti.data_oriented
 class FrameRenderer:
-    def __init__(self, n_particles: int, dim: int, lo, hi, dx: float, size, renderer: str = "auto", window=None):
-        """Offscreen frames, or drawing into ``window`` (a shown ti.ui.Window) for the interactive viewer."""
+    def __init__(
+        self, n_particles: int, dim: int, lo, hi, dx: float, size, renderer: str = "auto", window=None, canvas=None
+    ):
+        """Offscreen frames, or drawing into ``window`` (a shown ti.ui.Window) for the interactive viewer, whose
+        canvas may be larger than the picture (``canvas``: its pixels; the picture at its top left)."""
         self.size = tuple(int(s) for s in size)
+        self.canvas_size = tuple(int(s) for s in (canvas or size))
         self.dim = dim
         lo, hi = np.asarray(lo, float), np.asarray(hi, float)
         corners = self._project(np.array(np.meshgrid(*zip(lo, hi))).reshape(dim, -1).T)
@@ -101,7 +105,7 @@ class FrameRenderer:
         self.bar_rgb = ti.Vector.field(3, ti.f32, _BAR)
         self.bar_radius_px = 0.6 * (_BAR_SPAN[1] - _BAR_SPAN[0]) * width / _BAR
         self.colormap = "viridis"
-        self._fill_bar(0.5 * self.strip / height, 0)
+        self._fill_bar(0.5 * self.strip, 0)
         self.font_size = max(9, int(0.42 * self.strip))
         self.font = _font(self.font_size)
         self.writer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="taichi-sph-frames")
@@ -118,22 +122,50 @@ class FrameRenderer:
         self.camera = ti.ui.Camera()
         eye = centre + np.array([0.0, 0.3 * extent[1], distance])
         self.camera.position(*eye)
-        self.camera.lookat(*(centre - np.array([0.0, 0.1 * extent[1], 0.0])))
+        self.target = centre - np.array([0.0, 0.1 * extent[1], 0.0])
+        self.camera.lookat(*self.target)
+        self.eye, self.angles = eye, np.zeros(2)  # azimuth about y and elevation of the eye, from the first
         self.camera.up(0.0, 1.0, 0.0)
         self.camera.fov(_FOV)
         self.light = tuple(eye + np.array([0.0, extent[1], 0.0]))
         self.radius_3d = radius
+
+    def orbit(self, d_azimuth: float, d_elevation: float) -> None:
+        """3-D: the camera turned about the point it looks at (radians; elevation kept within +-80 degrees)."""
+        self.angles += (d_azimuth, d_elevation)
+        self.angles[1] = np.clip(self.angles[1], -1.4, 1.4)
+        azimuth, elevation = self.angles
+        arm = self.eye - self.target
+        c, s = math.cos(azimuth), math.sin(azimuth)
+        arm = np.array([c * arm[0] + s * arm[2], arm[1], -s * arm[0] + c * arm[2]])
+        across = np.cross(arm, (0.0, 1.0, 0.0))
+        across /= np.linalg.norm(across)
+        c, s = math.cos(elevation), math.sin(elevation)  # Rodrigues' rotation of the arm about ``across``
+        arm = c * arm + s * np.cross(across, arm) + (1.0 - c) * across * across.dot(arm)
+        self.camera.position(*(self.target + arm))
+
+    def to_world(self, cursor) -> np.ndarray:
+        """2-D: the point of the domain under a cursor at canvas fractions (x, y up)."""
+        width, height = self.canvas_size
+        pixels = np.array([cursor[0] * width, cursor[1] * height - (height - self.size[1])])
+        return self.view_lo + (pixels - self.offset) / self.scale
 
     def _project(self, x: np.ndarray) -> np.ndarray:
         if self.dim == 2:
             return x[:, :2]
         return x[:, :2] + x[:, 2:3] * _OBLIQUE
 
+    def _fill_bar(self, y: float, diverging: int) -> None:
+        """The colour bar at height y (pixels above the picture's bottom)."""
+        width, height = self.size
+        self._fill_bar_at(width, y + self.canvas_size[1] - height, *self.canvas_size, diverging)
+
     @ti.kernel
-    def _fill_bar(self, y: float, diverging: ti.i32):
+    def _fill_bar_at(self, width: float, y: float, canvas_w: float, canvas_h: float, diverging: ti.i32):
         for k in self.bar_xy:
             s = (k + 0.5) / _BAR
-            self.bar_xy[k] = ti.Vector([_BAR_SPAN[0] + (_BAR_SPAN[1] - _BAR_SPAN[0]) * s, y])
+            x = (_BAR_SPAN[0] + (_BAR_SPAN[1] - _BAR_SPAN[0]) * s) * width
+            self.bar_xy[k] = ti.Vector([x / canvas_w, y / canvas_h])
             self.bar_rgb[k] = shade(s, diverging)
 
     @ti.kernel
@@ -178,7 +210,7 @@ class FrameRenderer:
         diverging = COLORMAPS.index(colormap)
         if colormap != self.colormap:
             self.colormap = colormap
-            self._fill_bar(0.5 * self.strip / self.size[1], diverging)
+            self._fill_bar(0.5 * self.strip, diverging)
         self._fill(
             pos,
             kind,
@@ -186,9 +218,10 @@ class FrameRenderer:
             lo,
             hi if hi > lo else lo + 1.0,
             self.scale,
-            *self.offset,
+            self.offset[0],
+            self.offset[1] + self.canvas_size[1] - self.size[1],
             *self.view_lo,
-            *self.size,
+            *self.canvas_size,
             diverging,
         )
         if self.backend == "ggui":
@@ -202,8 +235,9 @@ class FrameRenderer:
                 )
                 self.canvas.scene(self.scene)
             else:
-                self.canvas.circles(self.xy, radius=self.radius_px / self.size[1], per_vertex_color=self.rgb)
-            self.canvas.circles(self.bar_xy, radius=self.bar_radius_px / self.size[1], per_vertex_color=self.bar_rgb)
+                self.canvas.circles(self.xy, radius=self.radius_px / self.canvas_size[1], per_vertex_color=self.rgb)
+            radius = self.bar_radius_px / self.canvas_size[1]
+            self.canvas.circles(self.bar_xy, radius=radius, per_vertex_color=self.bar_rgb)
 
     def render(
         self,

@@ -19,11 +19,12 @@ x^(n+1/2) and x^(n+1), density at x^(n+1)) put energy in: ``relaxed`` in the bud
 """
 
 import time
+from dataclasses import replace
 
 import numpy as np
 import taichi as ti
 
-from . import backend, diffusion, forces
+from . import backend, diffusion, forces, viscosity
 from .body_force import ChannelForce, exact_flow
 from .clock import StepClock
 from .eos import StateEquation
@@ -34,6 +35,7 @@ from .neighbors import SKIN, CellGrid
 from .particles import FLUID, Particles
 from .passes import Passes
 from .relaxation import Relaxation
+from .resolved import resolve
 from .running import Running
 from .saved import SavedState
 from .scene import build
@@ -81,10 +83,33 @@ class Solver:
         # every field exists before the first kernel runs (this load): fields made later live in another SNode tree,
         # which the pair loops read more slowly
         self.state.put(scene.state())
-        self.timeline.fix(cfg)
+        self._write(cfg)
         self.stop_at(0.0)
         self._rates()
         self.stop_at(1e30)  # no limit
+
+    def _write(self, cfg) -> None:
+        """The runtime values of the case's terms and of the dt rule (``live.py``)."""
+        viscosity.write(self.viscous, cfg)
+        diffusion.write(self.density_terms, cfg)
+        for term in self.forces:
+            term.write(cfg)
+        if self.walls is not None:
+            self.walls.write(cfg)
+        self.timeline.fix(cfg, self.physics)
+
+    def tune(self, cfg) -> None:
+        """From the next step on, the values of ``cfg``: the same case as this solver's but for keys its terms
+        declare ``LIVE`` (the viscous keys, density_diffusion.delta, time.cfl) and gravity's direction; no
+        recompile, the state as it stands. ValueError where the change needs a new solver (another feature set, or
+        a viscous dt limit appearing or going)."""
+        physics = resolve(cfg)
+        if physics.features != self.physics.features or (physics.viscous_dt is None) != (
+            self.physics.viscous_dt is None
+        ):
+            raise ValueError("this change needs a restart")
+        self.physics = replace(self.physics, effective=physics.effective, viscous_dt=physics.viscous_dt)
+        self._write(cfg)
 
     def _grid(self, cfg, scene, dtype) -> CellGrid:
         """With walls, fluid and wall particles are listed apart (each pair body runs over its own kind), and the
@@ -125,8 +150,8 @@ class Solver:
             normals = WallNormals(
                 physics.solids, physics.periodic, [(b.lo, b.hi) for b in cfg.geometry.fluid], physics.support, cfg.dx
             )
-        g = cfg.gravity if physics.has("gravity") else None
-        return AdamiWalls(self.p, self.grid, self.kernel, self.eos, g, condition, normals, cfg.walls.tension)
+        return AdamiWalls(self.p, self.grid, self.kernel, self.eos, physics.has("gravity"), condition, normals,
+                          cfg.walls.tension)  # fmt: skip
 
     def _ledger(self, real, compensated: bool):
         """The energy budget's running sums (the terms', delta-SPH's, the relaxation's), the readouts and the

@@ -1,13 +1,11 @@
 """What a person sees of a run: the colouring of the particles (field, unit, range), the view box of the frames,
 the renderer of a case, and frames drawn anew from a run's snapshots."""
 
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 
-from . import case, config, output
+from . import case, config, movie, output
 from .config.schema import color_fields
 from . import solver as solver_mod
 from .render import FrameRenderer, write_legend
@@ -49,8 +47,8 @@ def color_values(cfg, solver, state, field: str, value_range=None):
     return values, unit, value_range or default, colormap
 
 
-def renderer_for(cfg, scene, window=None) -> FrameRenderer:
-    """The case's frame renderer (offscreen, or into a shown ``window``)."""
+def renderer_for(cfg, scene, window=None, canvas=None) -> FrameRenderer:
+    """The case's frame renderer (offscreen, or into a shown ``window`` whose canvas is ``canvas`` pixels)."""
     return FrameRenderer(
         len(scene.pos),
         cfg.dim,
@@ -59,11 +57,13 @@ def renderer_for(cfg, scene, window=None) -> FrameRenderer:
         cfg.output.image_size,
         cfg.output.renderer,
         window=window,
+        canvas=canvas,
     )
 
 
 def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo=print) -> Path:
-    """Frames of a run folder's snapshots, coloured by ``field``, into frames_<field>/ (and an MP4 with ffmpeg)."""
+    """Frames of a run folder's snapshots, coloured by ``field`` over one range (``value_range``, or the widest of
+    the snapshots' own default ranges), into frames_<field>/ (and an MP4: ``movie.py``)."""
     folder = Path(folder)
     cfg = case.load(folder / "config.yaml")
     snaps = sorted(folder.glob("snapshots/snap_*.npz")) + sorted(folder.glob("snapshots/final.npz"))
@@ -74,46 +74,33 @@ def rerender(folder: Path, field: str, value_range=None, mp4: bool = False, echo
             f"--color-by {field}: the run is {cfg.dim}-D; one of {', '.join(color_fields(cfg.dim))}"
         )
     scene, solver = solver_mod.make(cfg)
-    renderer = renderer_for(cfg, scene)
-    out = folder / f"frames_{field}"
-    k = 0
+    readable = []
     for path in snaps:
         data = output.read_snapshot(path)
         if data is None:
             echo(f"[taichi-sph] {path} cannot be read (truncated or corrupt): skipped")
-            continue
+        else:
+            readable.append(path)
+
+    def colouring(path, value_range):
+        data = output.read_snapshot(path)
         solver.restore(data)
-        values, unit, vrange, cmap = color_values(cfg, solver, solver.arrays(), field, value_range)
+        return float(data["t"]), color_values(cfg, solver, solver.arrays(), field, value_range)
+
+    if value_range is None:  # one range for the whole sequence: the widest of the snapshots' own
+        ranges = [vrange for _, (values, _, vrange, _) in map(lambda p: colouring(p, None), readable) if values.any()]
+        value_range = (min(r[0] for r in ranges), max(r[1] for r in ranges)) if ranges else None
+    renderer = renderer_for(cfg, scene)
+    out = folder / f"frames_{field}"
+    for k, path in enumerate(readable):
+        t, (values, unit, value_range, cmap) = colouring(path, value_range)
         if k == 0:
-            write_legend(out, field, unit, vrange, renderer.backend, cmap)
-            value_range = vrange  # one range for the whole sequence
-        frame = out / f"frame_{k:05d}.png"
-        renderer.render(solver.p.pos, solver.p.kind, values, vrange, frame, field, unit, float(data["t"]), cmap)
-        k += 1
+            write_legend(out, field, unit, value_range, renderer.backend, cmap)
+        renderer.render(solver.p.pos, solver.p.kind, values, value_range, out / f"frame_{k:05d}.png", field, unit, t,
+                        cmap)  # fmt: skip
+    k = len(readable)
     renderer.close()
     echo(f"{k} frames in {out}")
     if mp4:
-        ffmpeg = shutil.which("ffmpeg")
-        if ffmpeg is None:
-            echo("no ffmpeg on this machine: no MP4 (the PNG frames are there)")
-        else:
-            subprocess.run(
-                [
-                    ffmpeg,
-                    "-y",
-                    "-loglevel",
-                    "error",
-                    "-framerate",
-                    "10",
-                    "-i",
-                    str(out / "frame_%05d.png"),
-                    "-pix_fmt",
-                    "yuv420p",
-                    "-vf",
-                    "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                    str(out / f"{field}.mp4"),
-                ],
-                check=True,
-            )
-            echo(f"movie: {out / f'{field}.mp4'}")
+        echo(movie.encode(out, out / f"{field}.mp4"))
     return out

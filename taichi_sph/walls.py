@@ -25,13 +25,13 @@ WELL_POSED = 0.1  # the fit takes a curvature where its determinant is this shar
 
 @ti.data_oriented
 class AdamiWalls:
-    def __init__(self, particles, grid, kernel, eos, g, condition=None, normals=None, tension=True):
-        """g: gravity (a vector) or None; condition: the wall condition (a module of ``slip/``) whose dummy velocity
-        the viscous terms see, with ``normals`` where it needs them; None where no term sees one; tension: False
-        where the wall pressure is held at >= 0."""
+    def __init__(self, particles, grid, kernel, eos, has_gravity, condition=None, normals=None, tension=True):
+        """has_gravity: whether the case has gravity (its value: ``write``); condition: the wall condition (a module
+        of ``slip/``) whose dummy velocity the viscous terms see, with ``normals`` where it needs them; None where no
+        term sees one; tension: False where the wall pressure is held at >= 0."""
         self.p, self.grid, self.kernel, self.eos, self.tension = particles, grid, kernel, eos, tension
-        self.has_gravity = g is not None
-        self.g = ti.Vector(list(map(float, g))) if self.has_gravity else None
+        self.has_gravity = has_gravity
+        self.g = ti.Vector.field(particles.dim, particles.dtype, ()) if has_gravity else None
         self.condition, self.has_dummy, self.normals = condition, condition is not None, normals
         dim, dtype = particles.dim, particles.dtype
         self.v_dummy = ti.Vector.field(dim, dtype, particles.n) if self.has_dummy else None
@@ -39,6 +39,11 @@ class AdamiWalls:
         self.Sums = ti.types.struct(w=dtype, pw=dtype, rw=vector, vw=vector)
         self.has_fit = self.has_dummy and condition.CONTINUED
         self.Fit = ti.types.struct(n=vector, v_wall=vector, m2=dtype, m3=dtype, m4=dtype, u1=vector, u2=vector)
+
+    def write(self, cfg) -> None:
+        """Its runtime values from the case: gravity (``Solver.tune``)."""
+        if self.has_gravity:
+            self.g[None] = list(map(float, cfg.gravity))
 
     @ti.func
     def _gather(self, i, j, dr, r, acc: ti.template()):
@@ -62,7 +67,7 @@ class AdamiWalls:
                 if acc.w > 0.0:
                     p_w = acc.pw
                     if ti.static(self.has_gravity):
-                        p_w += self.g.dot(acc.rw)
+                        p_w += self.g[None].dot(acc.rw)
                     p_w /= acc.w
                     if ti.static(not self.tension):
                         p_w = ti.max(p_w, 0.0)

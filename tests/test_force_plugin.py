@@ -51,20 +51,24 @@ class DoubledPressure(ToyPressure):
 
 @ti.data_oriented
 class ToyGravity(Term):
-    """a_i = g, with E_pot = -sum_i m_i g . x_i."""
+    """a_i = g, with E_pot = -sum_i m_i g . x_i; g a runtime value (a 0-d field, written by ``write``)."""
 
     has_potential = True
 
     def __init__(self, g, ctx):
-        self.g, self.p, self.real = ti.Vector(g), ctx.particles, ctx.real
+        self.value, self.p, self.real = g, ctx.particles, ctx.real
+        self.g = ti.Vector.field(len(g), self.p.dtype, ())
+
+    def write(self, cfg):
+        self.g[None] = self.value
 
     @ti.func
     def acceleration(self, i, t, acc: ti.template(), a):
-        return a + self.g
+        return a + self.g[None]
 
     @ti.func
     def potential(self, i):
-        g = ti.cast(self.g, self.real)
+        g = ti.cast(self.g[None], self.real)
         return -(ti.cast(self.p.mass[i], self.real) * g.dot(ti.cast(self.p.pos[i], self.real)))
 
 

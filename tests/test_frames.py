@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 
 import numpy as np
 import pytest
@@ -96,3 +97,27 @@ def test_a_frame_the_writer_cannot_save_raises_its_error(taichi_cpu, tmp_path):
             renderer.render(pos, kind, np.zeros(4), (0.0, 1.0), tmp_path / f"frame_{k}.png", "speed", "m/s", 0.1 * k)
         renderer.flush()
     assert (tmp_path / "frame_0.png").is_file()
+
+
+def test_vorticity_frames_spread_over_the_bar_and_make_an_mp4(tmp_path):
+    """``frames --color-by vorticity --mp4``: the default range comes from the data (+-99th percentile), so few fluid
+    particles sit at either end of the bar (on a fixed +-1 1/s nearly all did); the MP4 is written through the ffmpeg
+    of the extra ``movie`` where the machine has none."""
+    from taichi_sph import movie
+    from taichi_sph.visuals import rerender
+
+    later = ["time.end=0.2", "output.frame_interval=0.1", "output.snapshot_interval=0.1", "output.renderer=gui"]
+    result = run_case("dam_break", tmp_path, *SMALL, *later)
+    if movie.ffmpeg() is None and not os.environ.get("CI"):
+        pytest.skip(f"no ffmpeg: {movie.EXTRA}")
+    out = rerender(result.folder, "vorticity", mp4=True, echo=lambda line: None)
+    img = read_png(sorted(out.glob("frame_*.png"))[-1])[:216].astype(int)
+    fluid = (np.ptp(img, axis=-1) > 30) | (np.abs(img - 221).max(axis=-1) < 12)  # cool-warm's grey middle too
+    ends = np.zeros(fluid.shape, bool)
+    for end in ((59, 76, 192), (180, 4, 38)):  # the map's two ends
+        ends |= np.abs(img - end).max(axis=-1) < 25
+    assert fluid.sum() > 500 and ends.sum() <= 0.1 * fluid.sum()  # measured 2.5 %; over +-1 1/s (the range of
+    # the first snapshot, at rest): 28 %
+    mp4 = (out / "vorticity.mp4").read_bytes()
+    assert mp4[4:8] == b"ftyp" and len(mp4) > 1000
+    assert shutil.which("ffmpeg") or "imageio_ffmpeg" in movie.ffmpeg()

@@ -32,15 +32,17 @@ def toy_check(params, path):
 @ti.data_oriented
 class ToyTerm(Term):
     """a_i = sum_j m_j 2 mu / (rho_i rho_j) (v_j - v_i) F(r_ij) (with the particles' inv_rho = 1 / rho); no wall
-    pair of its own (the default)."""
+    pair of its own (the default); 2 mu a runtime coefficient (a 0-d field, live.py), as Morris's."""
+
+    COEFFICIENTS = ("two_mu",)
 
     def __init__(self, params, ctx, particles):
-        self.two_mu = 2.0 * params.nu * ctx.rho0
         self.p = particles
+        self.hold(particles.dtype)
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
-        return -self.two_mu * self.p.mass[j] * self.p.inv_rho[i] * self.p.inv_rho[j] * f * vij
+        return -self.two_mu[None] * self.p.mass[j] * self.p.inv_rho[i] * self.p.inv_rho[j] * f * vij
 
 
 TOY = types.SimpleNamespace(
@@ -52,6 +54,7 @@ TOY = types.SimpleNamespace(
     ROW=Row("`nu`", "a toy", "-mu", "linear momentum"),
     H_OVER_DX=2.0,
     Model=ToyTerm,
+    coefficients=lambda params, ctx, eff: {"two_mu": 2.0 * params.nu * ctx.rho0},
 )
 
 

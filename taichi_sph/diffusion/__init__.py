@@ -3,16 +3,26 @@ is in ``base.py``; every list of terms (config, the README's tables) is derived 
 """
 
 from . import antuono, molteni, none, riemann
-from .base import Context, Row, Term  # noqa: F401 (the contract)
+from .base import LIVE, Context, Row, Term  # noqa: F401 (the contract)
 
 REGISTRY = {"none": none, "molteni": molteni, "antuono": antuono, "riemann": riemann}
+
+
+def context(cfg) -> Context:
+    return Context(h=cfg.h, c0=cfg.fluid.c0)
 
 
 def terms(cfg, particles) -> tuple:
     """The device terms of a validated case (none or one), each allocating its own fields."""
     dd = cfg.density_diffusion
     model = REGISTRY[dd.type].Model
-    return () if model is None else (model(dd.delta, Context(h=cfg.h, c0=cfg.fluid.c0), particles),)
+    return () if model is None else (model(dd.delta, context(cfg), particles),)
+
+
+def write(terms: tuple, cfg) -> None:
+    """Set the coefficients of a case's terms (made by ``terms`` for the same type) from its keys."""
+    for term in terms:
+        term.set(term.coefficients(cfg.density_diffusion.delta, context(cfg)))
 
 
 def table() -> str:

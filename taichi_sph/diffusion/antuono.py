@@ -12,7 +12,7 @@ part factors out of the sum: D_i = coef (D + <grad rho>_i^L . m), m = sum_j r_ij
 
 import taichi as ti
 
-from .base import Row, Term
+from .base import ByDelta, Row
 
 ROW = Row(
     "Molteni-Colagrossi's sum less the renormalised density gradients' part: zero for a linear density "
@@ -24,10 +24,9 @@ READS_DELTA = True  # base.py
 
 
 @ti.data_oriented
-class Model(Term):
+class Model(ByDelta):
     def __init__(self, delta: float, ctx, particles):
-        self.coef = delta * ctx.h * ctx.c0
-        self.p = particles
+        super().__init__(delta, ctx, particles)
         self.grad_rho = ti.Vector.field(particles.dim, particles.dtype, particles.n)
         self.carried = (("grad_rho", self.grad_rho),)
 
@@ -42,7 +41,7 @@ class Model(Term):
 
     @ti.func
     def total(self, i, acc: ti.template()):
-        return self.coef * (acc.D + self.grad_rho[i].dot(acc.m))
+        return self.coef[None] * (acc.D + self.grad_rho[i].dot(acc.m))
 
     def force_accumulator(self) -> dict:
         return dict(

@@ -17,6 +17,10 @@ from dataclasses import dataclass
 
 import taichi as ti
 
+from ..live import Held, Range
+
+LIVE = {"delta": Range(0.0, 0.5)}  # density_diffusion.delta, where the term reads it
+
 
 @dataclass(frozen=True)
 class Context:
@@ -35,7 +39,7 @@ class Row:
 
 
 @ti.data_oriented
-class Term:
+class Term(Held):
     """The device side of a density-diffusion term; its ``ti.func``s are fused into the solver's passes.
 
     Continuity pass (fluid neighbours only), with vf = F(r_ij) V_j (grad_i W_ij V_j = -r_ij vf) and acc.rho_i:
@@ -49,6 +53,10 @@ class Term:
 
     carried = ()
 
+    def coefficients(self, delta: float, ctx) -> dict:
+        """The values of its ``COEFFICIENTS`` (0-d fields: a running case changes them without a recompile)."""
+        return {}
+
     def force_accumulator(self) -> dict:
         return {}
 
@@ -59,3 +67,17 @@ class Term:
     @ti.func
     def force_store(self, i, acc: ti.template()):
         pass
+
+
+@ti.data_oriented
+class ByDelta(Term):
+    """A term whose coefficient is ``coef`` = delta h c0."""
+
+    COEFFICIENTS = ("coef",)
+
+    def __init__(self, delta: float, ctx, particles):
+        self.p = particles
+        self.hold(particles.dtype)
+
+    def coefficients(self, delta: float, ctx) -> dict:
+        return {"coef": delta * ctx.h * ctx.c0}

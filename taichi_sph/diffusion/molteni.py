@@ -7,7 +7,7 @@ i.e. with grad_i W_ij = -r_ij F: psi_ij . grad_i W_ij = 2 (rho_j - rho_i) F(r). 
 
 import taichi as ti
 
-from .base import Row, Term
+from .base import ByDelta, Row
 
 ROW = Row(
     "`delta h c0 sum_j 2 (rho_j - rho_i) F V_j`: smooths the density; at a free surface not zero for a "
@@ -19,11 +19,7 @@ READS_DELTA = True  # base.py
 
 
 @ti.data_oriented
-class Model(Term):
-    def __init__(self, delta: float, ctx, particles):
-        self.coef = delta * ctx.h * ctx.c0
-        self.p = particles
-
+class Model(ByDelta):
     def accumulator(self) -> dict:
         return dict(D=self.p.dtype)
 
@@ -33,4 +29,4 @@ class Model(Term):
 
     @ti.func
     def total(self, i, acc: ti.template()):
-        return self.coef * acc.D
+        return self.coef[None] * acc.D

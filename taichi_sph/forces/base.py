@@ -55,9 +55,15 @@ class Term:
     run) and ``readouts`` (name -> 0-d field read into the diagnostics row: a stored energy or a power), by the
     names of ``solver.ROW``; ``potential(i)``: particle i's part of the potential energy, where ``has_potential``.
     ``carried``: (name, per-particle field) pairs kept from one step to the next (reordered, saved in snapshots).
+    ``write(cfg)``: its runtime values (0-d fields) from the case, once every field exists and again when a running
+    case changes (``Solver.tune``).
     """
 
     carried = ()
+
+    def write(self, cfg) -> None:
+        pass
+
     has_potential = False
     moves = False  # ``move(max_speed)`` moves the fluid particles after the step (the shift), then they are sorted
 

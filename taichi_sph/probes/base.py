@@ -9,7 +9,8 @@ module has:
 - ``Probe``: made with ``(cfg, solver, folder, resume)`` (on resume it reads back what the run wrote so far), with
   ``record(t, row, state)`` (called at every diagnostics row, first at t = 0) and ``finish() -> dict`` (its
   metrics). A gauge probe (``GaugeLog``) also has ``sample(t)``, called every ``probes.pressure_interval`` of
-  simulated time where the case gives one.
+  simulated time where the case gives one. Optional ``live() -> dict``: its latest values by name, for the
+  viewer's trace (``{}`` before the first row).
 """
 
 import numpy as np
@@ -63,6 +64,9 @@ class GaugeLog:
         if self.interval is None:
             self.sample(t)
 
+    def live(self) -> dict:
+        return {name: values[-1] for name, values in self.history.items() if values}
+
     def finish(self):
         self.log.close()
         return {}
@@ -89,6 +93,9 @@ class AgainstExactFlow:
         entry = {"t": t, "l1": float(err.mean()), "linf": float(err.max()), "kinetic": row["kinetic"]}
         self.rows.append(entry)
         self.log.write(entry)
+
+    def live(self) -> dict:
+        return {"L1 velocity error": self.rows[-1]["l1"]} if self.rows else {}
 
     def finish(self):
         self.log.close()

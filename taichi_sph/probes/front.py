@@ -61,6 +61,9 @@ class Probe:
         self.Z.append(Z)
         self.log.write({"t": t, "x_front": x_front, "T": T, "Z": Z})
 
+    def live(self) -> dict:
+        return {"front Z": self.Z[-1]} if self.Z else {}
+
     def finish(self):
         self.log.close()
         T, Z = np.array(self.T), np.array(self.Z)

@@ -53,6 +53,16 @@ def terms(cfg, particles) -> tuple:
     )
 
 
+def write(terms: tuple, cfg) -> None:
+    """Set the coefficients of a case's terms (``terms`` made for the same model and addons) from its keys."""
+    ctx, eff = context(cfg), effective(cfg)
+    modules = [(REGISTRY[cfg.viscosity.model], cfg.viscosity.params)]
+    modules += [(ADDONS[key], params) for key, params in addons_of(cfg).items()]
+    for term, (module, params) in zip(terms, modules):
+        if hasattr(module, "coefficients"):
+            term.set(module.coefficients(params, ctx, eff))
+
+
 def samples() -> dict:
     """verify's cases: every model with a term, its kinematic form where it has one (``name/kinematic``), and each
     addon with the model it completes (in each of its forms), by name."""

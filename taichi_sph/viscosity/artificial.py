@@ -19,10 +19,12 @@ from typing import Annotated as A
 import taichi as ti
 
 from ..kernels import softened_share
+from ..live import Range
 from .base import Effective, Row, Term
 from .physical import RENORMALISE
 
 SAMPLE = {"alpha": 0.05}
+LIVE = {"alpha": Range(0.0, 1.0)}
 ROW = Row(
     "`alpha`, `approaching_only`",
     "Monaghan's artificial viscosity; a Newtonian viscosity with `nu = s alpha h c0 / (2 (n + 2))`, s the share "
@@ -61,12 +63,18 @@ def at_nu(nu: float, ctx) -> Params:
     return Params(alpha=nu / nu_per_alpha(ctx))
 
 
+def coefficients(params: Params, ctx, eff) -> dict:
+    return {"coef": params.alpha * ctx.h * ctx.c0}
+
+
 @ti.data_oriented
 class Model(Term):
     at_free_slip_walls = True  # MG's form, MG's wall condition
 
+    COEFFICIENTS = ("coef",)
+
     def __init__(self, params: Params, ctx, particles):
-        self.coef = params.alpha * ctx.h * ctx.c0
+        self.hold(particles.dtype)
         self.xi2 = XI2 * ctx.h**2
         self.approaching_only = params.approaching_only
         self.p = particles
@@ -78,5 +86,5 @@ class Model(Term):
         if ti.static(not self.approaching_only) or vr < 0.0:
             # one division: m_b / rho_ab / (r^2 + xi^2) with rho_ab = (rho_a + rho_b) / 2
             rho_sum = self.p.rho[i] + self.p.rho[j]
-            a = -2.0 * self.coef * self.p.mass[j] * vr * f / (rho_sum * (r * r + self.xi2)) * dr
+            a = -2.0 * self.coef[None] * self.p.mass[j] * vr * f / (rho_sum * (r * r + self.xi2)) * dr
         return a

@@ -16,7 +16,11 @@ completes a model (the bulk term) is registered in ``ADDONS`` and read from ``vi
 - optional ``bound(params) -> str``: where its continuum limit is a bound rather than its viscosity, what it is
   (printed beside the viscosities at start);
 - ``Model``: None for no term, or a ``Term`` (below) made with ``(params, ctx, particles)`` (an addon: with
-  ``(params, effective, ctx, particles)``), which allocates any per-particle field it needs.
+  ``(params, effective, ctx, particles)``), which allocates any per-particle field it needs;
+- optional ``coefficients(params, ctx, effective) -> dict``: the values of its Term's ``COEFFICIENTS`` (0-d
+  fields, so a running case changes them without a recompile: ``Solver.tune``), effective being the whole case's;
+- optional ``LIVE``: key -> ``live.Range``, the keys of ``Params`` a running case may change (the viewer's
+  sliders; a key read from ``COEFFICIENTS``).
 
 An addon also states ``COMPLETES`` (the model it completes) and ``LABEL`` (its name in ``verify``).
 """
@@ -24,6 +28,8 @@ An addon also states ``COMPLETES`` (the model it completes) and ``LABEL`` (its n
 from dataclasses import dataclass, replace
 
 import taichi as ti
+
+from ..live import Held
 
 
 @dataclass(frozen=True)
@@ -89,7 +95,7 @@ class Row:
 
 
 @ti.data_oriented
-class Term:
+class Term(Held):
     """The device side of a viscous term; its ``ti.func``s are fused into the solver's passes at compile time.
 
     ``pair(i, j, r_ij, |r_ij|, f, v_ij)``: the viscous acceleration of fluid particle i due to fluid particle j,

@@ -20,12 +20,14 @@ from typing import Optional
 
 import taichi as ti
 
+from ..live import VISCOSITY, Range
 from .base import Row, Term
 from .physical import over_rho
 
 COMPLETES = "monaghan_gingold"  # the model it completes: viscosity: {model: monaghan_gingold, bulk: {...}}
 LABEL = "mg+bulk"
 SAMPLE = {"kappa": 0.05}
+LIVE = {"kappa": VISCOSITY, "lam": Range(-1e2, 1e2, relative=True)}  # the one the case gives
 ROW = Row(
     "`kappa` or `lambda`",
     "Avalos et al. 2020: independent bulk viscosity kappa, `lambda = kappa - 2 mu / n`",
@@ -50,20 +52,27 @@ def check(params: Params, path: str) -> None:
         raise ValueError(f"{path}: give exactly one of kappa (bulk viscosity, Pa s) or lambda (second viscosity, Pa s)")
 
 
+def coefficients(params: Params, ctx, eff) -> dict:
+    """lambda_SPH = kappa - (1 + 2 / n) mu, of the case's effective viscosities (its model's mu, this kappa)."""
+    return {"lambda_sph": over_rho(eff.kappa - (1.0 + 2.0 / ctx.dim) * eff.mu, eff.kinematic, ctx.rho0)}
+
+
 @ti.data_oriented
 class Model(Term):
     at_free_slip_walls = True  # the divergence's wall condition holds whatever the slip
 
+    COEFFICIENTS = ("lambda_sph",)
+
     def __init__(self, params: Params, effective, ctx, particles):
         self.kinematic = effective.kinematic
-        self.lambda_sph = over_rho(effective.kappa - (1.0 + 2.0 / ctx.dim) * effective.mu, self.kinematic, ctx.rho0)
         self.p = particles
+        self.hold(particles.dtype)
         self.s = ti.field(particles.dtype, particles.n)  # s_i of the density pass
 
     @ti.func
     def _pair(self, i, j, dr, f, s_j):
         volume_j = self.p.mass[j] * self.p.inv_rho[j]
-        return self.lambda_sph * self.inv_rho_of(i) * volume_j * (self.s[i] + s_j) * f * dr
+        return self.lambda_sph[None] * self.inv_rho_of(i) * volume_j * (self.s[i] + s_j) * f * dr
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):

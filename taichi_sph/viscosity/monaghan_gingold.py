@@ -11,10 +11,10 @@ continuum-limit test proves.)
 import taichi as ti
 
 from .base import Row, Term
-from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
+from .physical import LIVE, SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
 from .physical import check_shear as check  # noqa: F401 (the contract, base.py)
-from .physical import over_rho, shear_effective
+from .physical import shear_coefficient, shear_effective
 
 ROW = Row(
     "`nu` or `mu`, optional `bulk`",
@@ -34,19 +34,25 @@ def effective(params: Params, ctx):
     return shear_effective(params, ctx, LAMBDA_OVER_MU)
 
 
+def coefficients(params: Params, ctx, eff) -> dict:
+    return {"k_mu": 2.0 * (ctx.dim + 2) * shear_coefficient(params, ctx)}
+
+
 @ti.data_oriented
 class Model(Term):
     # the full stress form: the mirrored normal velocity gives an impermeable wall's normal viscous stress (the
     # acoustic wave between free-slip walls converges with it and stalls 7 % off without, MG + bulk)
     at_free_slip_walls = True
 
+    COEFFICIENTS = ("k_mu",)
+
     def __init__(self, params: Params, ctx, particles):
         self.kinematic = params.form == "kinematic"
-        self.k_mu = 2.0 * (ctx.dim + 2) * over_rho(params.kinematic(ctx.rho0) * ctx.rho0, self.kinematic, ctx.rho0)
+        self.hold(particles.dtype)
         self.r2_min = 1e-12 * ctx.h**2  # coincident particles (tensile pairing in lone droplets): no 0/0
         self.p = particles
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
         volume_j = self.p.mass[j] * self.p.inv_rho[j]
-        return -self.k_mu * self.inv_rho_of(i) * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * f * dr
+        return -self.k_mu[None] * self.inv_rho_of(i) * volume_j * vij.dot(dr) / ti.max(r * r, self.r2_min) * f * dr

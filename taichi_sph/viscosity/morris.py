@@ -12,10 +12,10 @@ from dataclasses import replace
 import taichi as ti
 
 from .base import Row, Term
-from .physical import SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
+from .physical import LIVE, SAMPLE, at_nu  # noqa: F401 (the contract, base.py)
 from .physical import ShearViscosity as Params
 from .physical import check_shear as check  # noqa: F401 (the contract, base.py)
-from .physical import over_rho, shear_effective
+from .physical import shear_coefficient, shear_effective
 
 ROW = Row(
     "`nu` or `mu`",
@@ -34,15 +34,21 @@ def effective(params: Params, ctx):
     return replace(shear_effective(params, ctx, LAMBDA_OVER_MU), irrotational_share=IRROTATIONAL_SHARE)
 
 
+def coefficients(params: Params, ctx, eff) -> dict:
+    return {"two_mu": 2.0 * shear_coefficient(params, ctx)}
+
+
 @ti.data_oriented
 class Model(Term):
     # at_free_slip_walls = False: with the mirrored normal velocity, the standing wave's decay at H/dx = 60 went
     # 1.5 -> 8.2 % off (a wall layer of O(h)); without it Morris has no free-slip wall force
+    COEFFICIENTS = ("two_mu",)
+
     def __init__(self, params: Params, ctx, particles):
         self.kinematic = params.form == "kinematic"
-        self.two_mu = 2.0 * over_rho(params.kinematic(ctx.rho0) * ctx.rho0, self.kinematic, ctx.rho0)
         self.p = particles
+        self.hold(particles.dtype)
 
     @ti.func
     def pair(self, i, j, dr, r, f, vij):
-        return -self.two_mu * self.p.mass[j] * self.inv_rho_of(i) * self.p.inv_rho[j] * f * vij
+        return -self.two_mu[None] * self.p.mass[j] * self.inv_rho_of(i) * self.p.inv_rho[j] * f * vij

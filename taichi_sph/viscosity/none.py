@@ -7,6 +7,7 @@ from .base import Row
 SAMPLE = None  # nothing to verify
 ROW = Row("", "inviscid", "", "")
 H_OVER_DX = None  # base.py
+LIVE = {}
 
 
 @dataclass

@@ -13,9 +13,11 @@ from dataclasses import dataclass, replace
 from typing import Annotated as A
 from typing import Literal, Optional
 
+from ..live import VISCOSITY
 from .base import Effective
 
 SAMPLE = {"nu": 0.01}
+LIVE = {"nu": VISCOSITY, "mu": VISCOSITY}  # the one the case gives
 RENORMALISE = "divide each pair by the share of the kernel's moment the particles hold (normalised.py; confined flows)"
 FORMS = ("dynamic", "kinematic")
 
@@ -54,3 +56,8 @@ def over_rho(value: float, kinematic: bool, rho0: float) -> float:
     """The coefficient a pair multiplies by 1 / rho_a (dynamic: value), or the one it uses as it stands
     (kinematic: value / rho0, the constant nu or lambda' of value = mu or lambda at rho0)."""
     return value / rho0 if kinematic else value
+
+
+def shear_coefficient(params: ShearViscosity, ctx) -> float:
+    """mu, the coefficient of a pair's 1 / rho_a (dynamic), or nu (kinematic: ``over_rho``)."""
+    return over_rho(params.kinematic(ctx.rho0) * ctx.rho0, params.form == "kinematic", ctx.rho0)

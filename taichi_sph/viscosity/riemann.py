@@ -23,8 +23,10 @@ from typing import Annotated as A
 import taichi as ti
 
 from ..kernels import mean_distance
+from ..live import Range
 from .base import Effective, Row, Term
 
+LIVE = {"eta": Range(0.5, 10.0)}  # read where the limiter is on
 SAMPLE = {"limiter": False}  # the operator check needs the linear (unlimited) form
 ROW = Row(
     "`limiter`, `eta`",
@@ -67,12 +69,19 @@ def at_nu(nu: float, ctx) -> Params:
     return Params()  # no free coefficient: c0 and the kernel set its viscosity
 
 
+def coefficients(params: Params, ctx, eff) -> dict:
+    return {"eta": params.eta}
+
+
 @ti.data_oriented
 class Model(Term):
     at_free_slip_walls = True  # the artificial viscosity's form, its wall condition
 
+    COEFFICIENTS = ("eta",)
+
     def __init__(self, params: Params, ctx, particles):
-        self.c0, self.eta, self.limiter = ctx.c0, params.eta, params.limiter
+        self.c0, self.limiter = ctx.c0, params.limiter
+        self.hold(particles.dtype)
         self.r_min = 1e-6 * ctx.h  # r = 0 only for a particle with itself, where v_ab . r_ab = 0
         self.p = particles
 
@@ -82,6 +91,6 @@ class Model(Term):
         inv_r = 1.0 / ti.max(r, self.r_min)
         beta = self.c0
         if ti.static(self.limiter):
-            beta = ti.min(self.eta * ti.max(-vr * inv_r, 0.0), self.c0)
+            beta = ti.min(self.eta[None] * ti.max(-vr * inv_r, 0.0), self.c0)
         rho_i, rho_j = self.p.rho[i], self.p.rho[j]
         return -0.5 * (rho_i + rho_j) * beta * self.p.mass[j] * vr * f * inv_r / (rho_i * rho_j) * dr
