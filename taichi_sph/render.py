@@ -112,37 +112,54 @@ class FrameRenderer:
         self.pending = []  # the writer's jobs not yet seen finished
 
     def _camera(self, lo, hi, radius: float) -> None:
-        """A camera in front of the box (+z), a little above its middle, at the distance that fits the box."""
+        """A camera in front of the box (+z), a little above its middle, at the distance that fits the box into the
+        picture above the strip; where the canvas is larger than the picture (the viewer's), aimed so that the box
+        sits in the picture (GGUI's 3-D scene spans the whole canvas)."""
         width, height = self.size
+        canvas_h = self.canvas_size[1]
         centre, extent = 0.5 * (lo + hi), hi - lo
-        tan = math.tan(math.radians(0.5 * _FOV))
-        above = (height - self.strip) / height  # the share of the picture above the strip
-        distance = 0.5 * max(extent[0] / (tan * width / height), extent[1] / (tan * above)) + 0.5 * extent[2]
+        self.tan = math.tan(math.radians(0.5 * _FOV))
+        # world length per pixel at distance d: 2 d tan / canvas height
+        distance = 0.5 * canvas_h / self.tan * max(extent[0] / width, extent[1] / (height - self.strip))
+        distance = 1.1 * distance + 0.5 * extent[2]  # the box's near face, nearer, shows larger
         self.scene = self.window.get_scene()
         self.camera = ti.ui.Camera()
-        eye = centre + np.array([0.0, 0.3 * extent[1], distance])
-        self.camera.position(*eye)
         self.target = centre - np.array([0.0, 0.1 * extent[1], 0.0])
-        self.camera.lookat(*self.target)
-        self.eye, self.angles = eye, np.zeros(2)  # azimuth about y and elevation of the eye, from the first
+        self.arm, self.angles = np.array([0.0, 0.4 * extent[1], distance]), np.zeros(2)  # eye - target; azimuth,
+        # elevation of the arm from it
         self.camera.up(0.0, 1.0, 0.0)
         self.camera.fov(_FOV)
-        self.light = tuple(eye + np.array([0.0, extent[1], 0.0]))
+        self._place(self.arm)
+        self.light = tuple(self.target + self.arm + np.array([0.0, extent[1], 0.0]))
         self.radius_3d = radius
+
+    def _place(self, arm) -> None:
+        """The eye at target + arm, looking at the target shifted so that the target shows at the picture's middle
+        (above the strip) rather than the canvas's."""
+        width, height = self.size
+        canvas_w, canvas_h = self.canvas_size
+        forward = -arm / np.linalg.norm(arm)
+        right = np.cross(forward, (0.0, 1.0, 0.0))
+        right /= np.linalg.norm(right)
+        up = np.cross(right, forward)
+        per_pixel = 2.0 * np.linalg.norm(arm) * self.tan / canvas_h
+        dx, dy = 0.5 * (width - canvas_w), 0.5 * (canvas_h - (height - self.strip))  # pixels (x right, y up)
+        look = self.target - per_pixel * (dx * right + dy * up)
+        self.camera.position(*(look + arm))
+        self.camera.lookat(*look)
 
     def orbit(self, d_azimuth: float, d_elevation: float) -> None:
         """3-D: the camera turned about the point it looks at (radians; elevation kept within +-80 degrees)."""
         self.angles += (d_azimuth, d_elevation)
         self.angles[1] = np.clip(self.angles[1], -1.4, 1.4)
         azimuth, elevation = self.angles
-        arm = self.eye - self.target
+        arm = self.arm
         c, s = math.cos(azimuth), math.sin(azimuth)
         arm = np.array([c * arm[0] + s * arm[2], arm[1], -s * arm[0] + c * arm[2]])
         across = np.cross(arm, (0.0, 1.0, 0.0))
         across /= np.linalg.norm(across)
         c, s = math.cos(elevation), math.sin(elevation)  # Rodrigues' rotation of the arm about ``across``
-        arm = c * arm + s * np.cross(across, arm) + (1.0 - c) * across * across.dot(arm)
-        self.camera.position(*(self.target + arm))
+        self._place(c * arm + s * np.cross(across, arm) + (1.0 - c) * across * across.dot(arm))
 
     def to_world(self, cursor) -> np.ndarray:
         """2-D: the point of the domain under a cursor at canvas fractions (x, y up)."""
