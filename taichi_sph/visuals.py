@@ -8,6 +8,7 @@ import numpy as np
 from . import case, config, movie, output
 from .config.schema import color_fields
 from . import solver as solver_mod
+from .particles import FLUID
 from .render import FrameRenderer, write_legend
 
 
@@ -21,14 +22,26 @@ def view_box(cfg, scene):
 
 
 def signed(field: str, dim: int) -> bool:
-    """A field of either sign, drawn on a diverging map centred at 0: a velocity component, the 2-D vorticity."""
-    return field.startswith("velocity_") or (field == "vorticity" and dim == 2)
+    """A field of either sign, drawn on a diverging map centred at 0: a velocity component, the 2-D vorticity, the
+    pressure's deviation."""
+    return field.startswith("velocity_") or field == "pressure_deviation" or (field == "vorticity" and dim == 2)
+
+
+def pressure_deviation(cfg, pressure, state) -> np.ndarray:
+    """p less the hydrostatic pressure under the highest fluid particle, rho0 g . (x - x_top) (the dynamic part of
+    a flow under gravity); without gravity, p less the fluid's mean pressure."""
+    fluid = state["kind"] == FLUID
+    if cfg.gravity is None or not any(cfg.gravity):
+        return pressure - pressure[fluid].mean()
+    g = np.asarray(cfg.gravity, float)
+    height = -state["pos"] @ g / np.linalg.norm(g)  # along -g
+    return pressure - cfg.fluid.rho0 * np.linalg.norm(g) * (height[fluid].max() - height)
 
 
 def color_values(cfg, solver, state, field: str, value_range=None):
     """Values, unit, colour range and colour map of a field. Default ranges: from c0 (design Mach 0.1) for speed,
-    pressure and density; +-99th percentile of |value| for a signed field (symmetric about 0), the 99th percentile
-    for the 3-D vorticity's magnitude."""
+    pressure and density; +-99th percentile of |value| over the fluid for a signed field (symmetric about 0), the
+    99th percentile for the 3-D vorticity's magnitude."""
     u = 0.1 * cfg.fluid.c0
     if field == "speed":
         values, unit, default = np.linalg.norm(state["vel"], axis=1), "m/s", (0.0, u)
@@ -39,9 +52,12 @@ def color_values(cfg, solver, state, field: str, value_range=None):
     else:
         if field == "vorticity":
             values, unit, fallback = solver.vorticity(), "1/s", 1.0
+        elif field == "pressure_deviation":
+            values = pressure_deviation(cfg, solver.eos.pressure(state["rho"]), state)
+            unit, fallback = "Pa", cfg.fluid.rho0 * u**2
         else:
             values, unit, fallback = state["vel"][:, "xyz".index(field[-1])].copy(), "m/s", u
-        scale = float(np.percentile(np.abs(values), 99)) or fallback
+        scale = float(np.percentile(np.abs(values[state["kind"] == FLUID]), 99)) or fallback
         default = (-scale, scale) if signed(field, cfg.dim) else (0.0, scale)
     colormap = "coolwarm" if signed(field, cfg.dim) else "viridis"
     return values, unit, value_range or default, colormap

@@ -7,6 +7,7 @@ import shutil
 import numpy as np
 import pytest
 
+from conftest import CASES
 from helpers import run_case
 from png import read_png
 
@@ -121,3 +122,21 @@ def test_vorticity_frames_spread_over_the_bar_and_make_an_mp4(tmp_path):
     mp4 = (out / "vorticity.mp4").read_bytes()
     assert mp4[4:8] == b"ftyp" and len(mp4) > 1000
     assert shutil.which("ffmpeg") or "imageio_ffmpeg" in movie.ffmpeg()
+
+
+def test_the_pressure_deviation_of_a_tank_at_rest_is_its_surface_offset():
+    """pressure_deviation takes the hydrostatic pressure under the highest fluid particle away: in a tank at rest
+    what is left is rho0 g dx / 2 (the top particle sits half a dx under the surface), and it is drawn signed."""
+    from taichi_sph.case import load as load_case
+    from taichi_sph.runner import make_solver
+    from taichi_sph.visuals import color_values
+
+    cfg = load_case(CASES / "hydrostatic_tank.yaml", ["params.H_over_dx=20"])
+    _, solver = make_solver(cfg)
+    state = solver.arrays()
+    fluid = state["kind"] == 0
+    values, unit, (low, high), cmap = color_values(cfg, solver, state, "pressure_deviation")
+    pressure = solver.eos.pressure(state["rho"])[fluid]
+    offset = cfg.fluid.rho0 * abs(cfg.gravity[1]) * 0.5 * cfg.dx
+    assert np.abs(values[fluid] - offset).max() < 0.2 * offset < 0.05 * pressure.max()
+    assert cmap == "coolwarm" and unit == "Pa" and low == -high

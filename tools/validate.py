@@ -190,6 +190,20 @@ CHECKS += (
         for sensor in ("P1", "P2")
     ]
 )
+# 3-D: the first rise only (to t sqrt(g / H) = 3.2); the quick run at H/dx = 20 (6 min here), the full at 40
+IMPACT_3D = IMPACT + ["time.end=3.2 * sqrt(H / g)"]
+CHECKS.append(
+    Check(
+        "wall_impact_3d P1 rise",
+        "dam_break_wall_impact_3d",
+        "P1_rise_time",
+        0.1,
+        IMPACT_3D + ["params.H_over_dx=20"],
+        IMPACT_3D,
+        target=RISE_EXPERIMENT,
+        resolution="H_over_dx",
+    )
+)
 CHANNEL = ["output.frame_interval=null", "output.snapshot_interval=null"]
 CHECKS += [
     Check(
@@ -258,7 +272,7 @@ def plot_row(row, report: Path) -> Path | None:
     out = report / f"{row['check'].name.replace(' ', '_').replace('+', '_')}.png"
     if case == "dam_break":
         return Path(plot_front(folder)).rename(out)
-    if case == "dam_break_wall_impact":
+    if case.startswith("dam_break_wall_impact"):
         return Path(plot_pressure(folder)).rename(out)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     if case in ("poiseuille", "couette"):

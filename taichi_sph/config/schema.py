@@ -163,7 +163,16 @@ class TimeConfig:
     dt: A[Optional[float], "fixed time step (s); default adaptive"] = None
 
 
-COLOR_FIELDS = ("speed", "pressure", "density", "vorticity", "velocity_x", "velocity_y", "velocity_z")
+COLOR_FIELDS = (
+    "speed",
+    "pressure",
+    "pressure_deviation",
+    "density",
+    "vorticity",
+    "velocity_x",
+    "velocity_y",
+    "velocity_z",
+)
 
 
 def color_fields(dim: int) -> tuple:
@@ -182,7 +191,8 @@ class OutputConfig:
     color_range: A[
         Optional[list[float]],
         "[low, high] of the colour map (default: from c0 for speed, pressure and density; for a signed field, "
-        "vorticity in 2-D and a velocity component, +-99th percentile of its magnitude, on a diverging map)",
+        "vorticity in 2-D, a velocity component and the pressure's deviation from hydrostatics, +-99th percentile "
+        "of its magnitude, on a diverging map)",
     ] = None
     image_size: A[list[int], "frame size (pixels)"] = field(default_factory=lambda: [800, 600])
     renderer: A[Literal["auto", "ggui", "gui"], "GGUI offscreen, Taichi's CPU ti.GUI, or GGUI where Vulkan exists"] = (

@@ -95,7 +95,12 @@ class AgainstExactFlow:
         self.log.write(entry)
 
     def live(self) -> dict:
-        return {"L1 velocity error": self.rows[-1]["l1"]} if self.rows else {}
+        """The L1 error, and the kinetic energy over the exact decay's from the first row (1: the exact decay)."""
+        if not self.rows:
+            return {}
+        first, last = self.rows[0], self.rows[-1]
+        exact = first["kinetic"] * np.exp(-2.0 * self.rate * (last["t"] - first["t"]))
+        return {"L1 velocity error": last["l1"], "E_kin / exact": last["kinetic"] / exact}
 
     def finish(self):
         self.log.close()
