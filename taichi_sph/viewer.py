@@ -104,7 +104,7 @@ def controls(cfg) -> list:
 
 
 class Viewer:
-    def __init__(self, cfg, shots: Path, echo=print, budget_s: float = 0.02):
+    def __init__(self, cfg, shots: Path, echo=print, budget_s: float = 0.015):
         self.cfg, self.shots, self.echo, self.budget_s = cfg, Path(shots), echo, budget_s
         self.case = cfg  # as loaded: a model switch takes its form and addons from it, a slider its range
         init_taichi(cfg)
