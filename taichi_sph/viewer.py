@@ -126,6 +126,7 @@ class Viewer:
         self.recording, self.recorded = None, 0  # the folder frames are recorded into, and how many so far
         self.stirred, self.cursor = 0.0, None  # the work the mouse did; the cursor (2-D) or its canvas point (3-D)
         self.stir_from = (0.0, 0.0)  # the kinetic energy and the work done when a drag began
+        self.frame_clock = time.perf_counter()  # the wall time of the last frame's mouse
         self._start(cfg)
         extent = float(np.ptp(self.scene.pos, axis=0).max())
         self.stir_radius, self.stir_strength = 0.08 * extent, 50.0
@@ -411,8 +412,11 @@ class Viewer:
             self.frame += 1
 
     def _mouse(self, dt: float) -> None:
-        """A left-button drag over the picture: in 2-D it stirs the fluid over the frame's simulated time dt (the
-        cursor's velocity capped at the design speed 0.1 c0), in 3-D it turns the camera."""
+        """A left-button drag over the picture: in 2-D it stirs the fluid over the frame's simulated time dt (paused:
+        over the frame's wall time, the hand's own pace), the cursor's velocity capped at the design speed 0.1 c0; in
+        3-D it turns the camera."""
+        now = time.perf_counter()
+        wall, self.frame_clock = now - self.frame_clock, now
         x, y = self.window.get_cursor_pos()
         if not self.window.is_pressed(ti.ui.LMB) or x >= self.column:
             if self.cursor is not None and self.cfg.dim == 2:
@@ -427,6 +431,8 @@ class Viewer:
             self.cursor = np.array([x, y])
             return
         here = self.renderer.to_world((x, y))
+        if self.paused:
+            dt = wall
         if self.cursor is None:
             self.stir_from = (self.diag["kinetic"], self.stirred)
         elif dt > 0.0:
@@ -436,6 +442,8 @@ class Viewer:
             self.stirrer.work[None] = 0.0
             self.stirrer.stir(here.astype(np.float64), u.astype(np.float64), self.stir_radius, self.stir_strength, dt)
             self.stirred += float(self.stirrer.work[None])
+            if self.paused:
+                self.diag = self.solver.diagnostics()  # the energies the stir left
         self.cursor = here
 
     def _probe(self, state) -> None:

@@ -125,22 +125,31 @@ def sliders(img):
     return [(int(xs[r].mean()), int(ys[r].mean())) for r in rows]
 
 
-def test_viewer_keys_screenshot_and_record(tmp_path, display):
-    """The keys act; a screenshot shows the fluid and the walls, and no panel inside the tank's box; v records PNG
-    frames and an MP4 of them; GGUI's imgui.ini lands in the user's config folder, not in the folder the viewer ran
-    in."""
+def test_viewer_keys_stir_screenshot_and_record(tmp_path, display):
+    """The keys act; paused, a left-button drag across the fluid puts kinetic energy in (the stir's work is printed,
+    and it is what the budget's trace leaves out); a screenshot shows the fluid and the walls, and no panel inside the
+    tank's box; v records PNG frames and an MP4 of them; GGUI's imgui.ini lands in the user's config folder, not in
+    the folder the viewer ran in."""
     viewer = Viewer(display, tmp_path, "dam_break", "params.a_over_dx=15")
-    viewer.screenshot(until=lambda img: dark(img).mean() > 0.05)  # running: the panels are drawn
-    for key in ("v", "v", "c", "m", "space", "n"):  # v: start and stop recording
+    viewer.do("key", "space")  # paused from the first frames: the column at rest
+    viewer.screenshot(until=lambda img: dark(img).mean() > 0.05)  # the panels are drawn
+    viewer.drag((180, 300), (280, 400), steps=15)  # across the column
+    time.sleep(0.5)
+    for key in ("space", "v", "v", "c", "m", "space", "n"):  # v: start and stop recording
         viewer.do("key", key)
-        time.sleep(1.0)
+        time.sleep(0.6)
     img = viewer.screenshot(until=lambda img: dark(img).mean() > 0.05)
     viewer.do("key", "r")
-    time.sleep(1.0)
+    time.sleep(0.6)
     out = viewer.finish()
-    for line in ("colour by pressure", "viscous model morris", "paused", "screenshot_001", "reset to t = 0",
+    for line in ("paused", "colour by pressure", "viscous model morris", "screenshot_001", "reset to t = 0",
                  "recording into"):  # fmt: skip
         assert line in out, out
+    found = re.findall(r"stirred: ([0-9.e+-]+) J put in, kinetic energy ([0-9.e+-]+) -> ([0-9.e+-]+) J", out)
+    assert found, out
+    work, before, after = map(float, found[-1])
+    assert work > 0 and after > before + 0.5 * work  # paused: the work is all kinetic energy, less what the
+    # pressure of the next rows takes
     coloured = (np.ptp(img, axis=-1) > 60).mean()  # the particles
     walls = np.all(np.abs(img - 153) < 12, axis=-1)  # the tank (grey), which holds the fluid
     assert coloured > 0.01 and walls.mean() > 0.01
@@ -173,20 +182,6 @@ def test_a_viscosity_slider_changes_the_dissipation_from_the_next_row(tmp_path, 
     nu, (before, after) = float(changes[-1]), map(float, powers[0])
     assert nu > 3 * 0.01, out  # 60 px of a slider four decades wide: x 6.5
     assert after / before == pytest.approx(nu / 0.01, rel=0.05), out
-
-
-def test_a_mouse_drag_stirs_the_fluid(tmp_path, display):
-    """A left-button drag across a tank at rest puts kinetic energy in (the work the stir did is printed and
-    is what the budget's trace leaves out)."""
-    viewer = Viewer(display, tmp_path, "hydrostatic_tank", "time.end=100")
-    viewer.screenshot(until=lambda img: dark(img).mean() > 0.05)
-    viewer.drag((150, 300), (650, 320), steps=30)
-    time.sleep(1.0)
-    out = viewer.finish()
-    found = re.findall(r"stirred: ([0-9.e+-]+) J put in, kinetic energy ([0-9.e+-]+) -> ([0-9.e+-]+) J", out)
-    assert found, out
-    work, before, after = map(float, found[-1])
-    assert work > 0 and after > 10 * before + 1e-12
 
 
 def test_view_benchmark_prints_frames_per_second(tmp_path, display):
