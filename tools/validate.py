@@ -2,7 +2,8 @@
 
     python tools/validate.py [--full] [--report report] [--only NAME ...]
 
-Quick resolutions take a few minutes on 2 cores; --full runs the resolutions the bars are quoted at. Writes
+Quick resolutions take a few minutes on 2 cores (the 3-D wall impact's about 6 more); --full runs the resolutions
+the bars are quoted at. Writes
 REPORT/index.md (the table, the plots and links to each run's frames) and REPORT/<case>.png. Needs the `plots`
 extra (matplotlib).
 """
