@@ -15,7 +15,7 @@ from .particles import FLUID
 class Stirrer:
     def __init__(self, particles):
         self.p = particles
-        self.work = ti.field(ti.f64 if particles.dtype == ti.f64 else ti.f32, ())
+        self.work = ti.field(particles.dtype, ())
 
     @ti.kernel
     def stir(self, x: ti.types.ndarray(), u: ti.types.ndarray(), radius: float, k: float, dt: float):

@@ -86,15 +86,14 @@ def controls(cfg) -> list:
     """The live keys of a validated case: those its viscous model and addons declare and it gives, delta where its
     density diffusion reads it, the cfl number where dt is not fixed."""
     out, vis = [], cfg.viscosity
-    terms = [("viscosity", "params", REGISTRY[vis.model])]
-    terms += [("viscosity", key, ADDONS[key]) for key in ADDONS if getattr(vis, key) is not None]
-    for section, key, module in terms:
+    terms = [("params", REGISTRY[vis.model])] + [(key, ADDONS[key]) for key in ADDONS if getattr(vis, key) is not None]
+    for key, module in terms:
         params = getattr(vis, key)
         names = _yaml_keys(params)
         prefix = "viscosity." if key == "params" else f"viscosity.{key}."
         for name, rng in getattr(module, "LIVE", {}).items():
             if getattr(params, name) is not None:
-                out.append(Control(prefix + names[name], (section, key, name), rng))
+                out.append(Control(prefix + names[name], ("viscosity", key, name), rng))
     term = diffusion.REGISTRY[cfg.density_diffusion.type]
     if term.Model is not None and term.READS_DELTA:
         out.append(Control("density_diffusion.delta", ("density_diffusion", "delta"), diffusion.LIVE["delta"]))
