@@ -186,8 +186,9 @@ def test_a_viscosity_slider_changes_the_dissipation_from_the_next_row(tmp_path, 
 
 def test_view_benchmark_prints_frames_per_second(tmp_path, display):
     env = {**os.environ, "DISPLAY": display, "XDG_CONFIG_HOME": str(tmp_path)}
+    # the keys test's size: its kernels, no compile of their own
     command = [sys.executable, "-m", "taichi_sph", "view", str(CASES / "dam_break.yaml"), "--set",
-               "params.a_over_dx=12", "--benchmark", "30"]  # fmt: skip
+               "params.a_over_dx=15", "--benchmark", "30"]  # fmt: skip
     done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, env=env, timeout=300)
     assert done.returncode == 0, done.stderr
     figures = re.search(
