@@ -86,11 +86,14 @@ class LoopPolicy:
     - ``buffer_max``: the largest neighbour buffer kept on the stack (CPU only: ``neighbors.py``).
     - ``branchless``: a scan calls a body marked ``everywhere`` for every candidate, with no branch on the
       distance; False: for the neighbours only, as any other body (the reference the marks are tested against).
+    - ``list_max_bytes``: the largest neighbour list kept from the force pass for the next density pass (CPU, with
+      a buffer: ``neighbors.py``), which then reads the list in place of a scan of every candidate; 0: never.
     """
 
     serial_below: int = 30000
     buffer_max: int = 256
     branchless: bool = True
+    list_max_bytes: int = 1 << 30
 
     def serial(self, n: int) -> bool:
         """A light loop over n elements runs serially (``ti.loop_config(serialize=serial(n))``)."""
@@ -100,9 +103,17 @@ class LoopPolicy:
         """A neighbour buffer of ``capacity`` entries is kept."""
         return on_cpu() and capacity <= self.buffer_max
 
+    def listed(self, n: int, capacity: int) -> bool:
+        """The neighbours of n particles, ``capacity`` a particle, are kept from one pass for the next."""
+        return on_cpu() and 4 * n * capacity <= self.list_max_bytes
+
     def everywhere(self, body) -> bool:
         """The scans call ``body`` for every candidate."""
         return self.branchless and getattr(body, "everywhere", False)
+
+    def vanishing(self, body) -> bool:
+        """A list's traversal calls ``body`` for every listed neighbour, the skin beyond the support included."""
+        return self.branchless and (getattr(body, "vanishing", False) or getattr(body, "everywhere", False))
 
 
 POLICY = LoopPolicy()

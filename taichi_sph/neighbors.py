@@ -12,6 +12,9 @@ On the CPU a heavy pair body can run apart from the scan (``for_each_neighbor_bu
 indices and squared distances of the neighbours, in a buffer on the stack (fluid ones from its front, wall ones from
 its back; each candidate is written to the next slot, which only a neighbour takes, so the scan has no branch on the
 distance: a branch that a splashing fluid makes unpredictable), and the bodies then run over them in the same order.
+A grid that ``lists`` keeps what that scan found, out to the support and twice the list's skin, for the next density
+pass (``for_each_neighbor_listed``): no particle moves farther than the skin in half a step (``step_margin``, the dt
+rule), so every pair within the support then is in the list, which is read in place of a second scan.
 """
 
 import math
@@ -43,6 +46,13 @@ def everywhere(body):
     """Mark a pair body whose every term vanishes beyond the support and at r_ij = 0 (each has a factor W, F or
     r_ij): a scan calls it for every candidate, with no branch on the distance (a loop LLVM vectorises)."""
     body.everywhere = True
+    return body
+
+
+def vanishing(body):
+    """Mark a pair body whose every term vanishes beyond the support (a factor W or F, or a cutoff within it): a
+    traversal of a list, which keeps a skin beyond the support, calls it for every listed neighbour."""
+    body.vanishing = True
     return body
 
 
@@ -80,12 +90,15 @@ class CellGrid:
         buffer_spacing: float = 0.0,
         real=ti.f32,
         kind=None,
+        listed: bool = False,
     ):
         """Cells of at least (support + skin) / reach: a particle that moved up to ``margin`` (>= skin) since the
         sort is still found by every neighbour within the support. ``buffer_spacing``: the lattice's dx, which
         sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none;
         ``real``: the positions' float type (of the periodic images' shifts and the distances a buffer keeps);
-        ``kind``: the particles' kinds, to list fluid (FLUID) and wall particles apart, or None."""
+        ``kind``: the particles' kinds, to list fluid (FLUID) and wall particles apart, or None; ``listed``: keep the
+        force pass's neighbours for the next density pass (where there is a buffer, a skin and room:
+        ``backend.LoopPolicy.listed``); only for a step that renumbers no particle between the two passes."""
         self.dim, self.n, self.real, self.kind = dim, n_particles, real, kind
         self.split = kind is not None
         self.serial = backend.POLICY.serial(n_particles)  # the sort's light loops
@@ -121,15 +134,20 @@ class CellGrid:
         lattice = ball * (support / buffer_spacing) ** dim if buffer_spacing else 0.0  # neighbours on a lattice
         self.capacity = int(2.0 * lattice) + 16
         self.buffered = bool(buffer_spacing) and backend.POLICY.buffered(self.capacity)
-        if self.buffered:
+        self.listed = self.buffered and listed and skin > 0 and backend.POLICY.listed(n_particles, self.capacity)
+        skin_of_list = min(self.margin, skin)
+        self.step_margin = skin_of_list if self.listed else self.margin  # the farthest a particle moves in dt / 2
+        self.keep_radius = support + 2.0 * skin_of_list if self.listed else support  # both ends of a pair move
+        if self.buffered:  # a list is the buffer of j (in the list's row of i), else the stack holds it
+            held = {} if self.listed else {"j": ti.types.vector(self.capacity, ti.i32)}
             self.Buffer = ti.types.struct(
-                j=ti.types.vector(self.capacity, ti.i32),
-                r2=ti.types.vector(self.capacity, real),
-                fluid=ti.i32,
-                walls=ti.i32,
-                beyond=ti.i32,
+                r2=ti.types.vector(self.capacity, real), fluid=ti.i32, walls=ti.i32, beyond=ti.i32, **held
             )
             self.crowded = ti.field(ti.i32, ())  # the most neighbours a particle had beyond the buffer, else 0
+        if self.listed:  # a buffer's contents, fluid neighbours from the front and wall ones from the back
+            self.listed_j = ti.field(ti.i32, (n_particles, self.capacity))
+            self.listed_fluid = ti.field(ti.i32, n_particles)
+            self.listed_walls = ti.field(ti.i32, n_particles)
 
     def by_kind(self, fluid, wall):
         """A scan's pair body: (fluid body, wall body) on a grid that lists the kinds apart, else the fluid body."""
@@ -260,27 +278,98 @@ class CellGrid:
         with more neighbours than the buffer holds (the fluid compressed twice over: a blow-up) raises ``crowded``."""
         if ti.static(self.buffered):
             kept = self.Buffer(fluid=0, walls=0, beyond=0)
-            keep = ti.static(self.by_kind(self._keep_fluid, self._keep_wall))
-            self.around(i, pos[i], pos, keep, kept)
+            self._keep(i, pos, kept)
             if kept.beyond > 0:
                 ti.atomic_max(self.crowded[None], kept.fluid + kept.walls + kept.beyond)
             xi = pos[i]
             fluid = ti.static(_fluid_body(bodies))
             for k in range(kept.fluid):
-                j = kept.j[k]
-                fluid(i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r2[k]), acc)
+                self._kept_pair(fluid, i, self._held(i, k, kept), xi, pos, kept.r2[k], acc)
             if ti.static(self.split):
                 for k in range(self.capacity - kept.walls, self.capacity):
-                    j = kept.j[k]
-                    bodies[1](i, j, self.separation(xi, pos[j]), ti.sqrt(kept.r2[k]), acc)
+                    self._kept_pair(bodies[1], i, self._held(i, k, kept), xi, pos, kept.r2[k], acc)
         else:
             self.around(i, pos[i], pos, bodies, acc)
+
+    @ti.func
+    def _keep(self, i, pos: ti.template(), kept: ti.template()):
+        """The scan of a buffered traversal: kept holds i's neighbours within keep_radius (and the list, where the
+        grid lists)."""
+        self.around(i, pos[i], pos, ti.static(self.by_kind(self._keep_fluid, self._keep_wall)), kept)
+        if ti.static(self.listed):
+            self.listed_fluid[i] = kept.fluid
+            self.listed_walls[i] = kept.walls
+
+    @ti.func
+    def _hold(self, i, k, j, kept: ti.template()):
+        """Slot k of i's buffer takes j."""
+        if ti.static(self.listed):
+            self.listed_j[i, k] = j
+        else:
+            kept.j[k] = j
+
+    @ti.func
+    def _held(self, i, k, kept: ti.template()):
+        """The j in slot k of i's buffer."""
+        j = 0
+        if ti.static(self.listed):
+            j = self.listed_j[i, k]
+        else:
+            j = kept.j[k]
+        return j
+
+    @ti.func
+    def _kept_pair(self, body: ti.template(), i, j, xi, pos: ti.template(), r2, acc: ti.template()):
+        """A kept neighbour's body: a list keeps a skin beyond the support for the density pass, which a body
+        marked ``vanishing`` may see (it adds nothing there) and any other body does not."""
+        if ti.static(not self.listed or backend.POLICY.vanishing(body)):
+            body(i, j, self.separation(xi, pos[j]), ti.sqrt(r2), acc)
+        elif r2 < self.support**2:
+            body(i, j, self.separation(xi, pos[j]), ti.sqrt(r2), acc)
+
+    @ti.func
+    def for_each_neighbor_listed(self, i, pos: ti.template(), bodies: ti.template(), acc: ti.template()):
+        """``for_each_neighbor`` of fluid particle i over the list that the last buffered traversal (the force pass)
+        or ``relist`` kept, where the grid lists; else a scan. Valid while no particle has moved farther than
+        ``step_margin`` since, and no sort has renumbered them."""
+        if ti.static(self.listed):
+            xi = pos[i]
+            fluid = ti.static(_fluid_body(bodies))
+            for k in range(self.listed_fluid[i]):
+                self._listed_pair(fluid, i, self.listed_j[i, k], xi, pos, acc)
+            if ti.static(self.split):
+                if ti.static(1 in _given(bodies)):
+                    for k in range(self.capacity - self.listed_walls[i], self.capacity):
+                        self._listed_pair(bodies[1], i, self.listed_j[i, k], xi, pos, acc)
+        else:
+            self.around(i, pos[i], pos, bodies, acc)
+
+    @ti.func
+    def _listed_pair(self, body: ti.template(), i, j, xi, pos: ti.template(), acc: ti.template()):
+        dr = self.separation(xi, pos[j])
+        r2 = dr.norm_sqr()
+        if ti.static(backend.POLICY.vanishing(body)):
+            body(i, j, dr, ti.sqrt(r2), acc)
+        elif r2 < self.support**2:
+            body(i, j, dr, ti.sqrt(r2), acc)
+
+    @ti.func
+    def relist(self, pos: ti.template()):
+        """The lists of every fluid particle at pos, as a buffered traversal keeps them (after a state load)."""
+        if ti.static(self.listed):
+            for i in range(self.n):
+                listed = True
+                if ti.static(self.split):
+                    listed = self.kind[i] == FLUID
+                if listed:
+                    kept = self.Buffer(fluid=0, walls=0, beyond=0)
+                    self._keep(i, pos, kept)
 
     @_keeps("fluid")
     @ti.func
     def _keep_fluid(self, i, j, dr, r, kept: ti.template()):
         if kept.fluid + kept.walls < self.capacity:
-            kept.j[kept.fluid] = j
+            self._hold(i, kept.fluid, j, kept)
             kept.r2[kept.fluid] = r * r
             kept.fluid += 1
         else:
@@ -291,7 +380,7 @@ class CellGrid:
     def _keep_wall(self, i, j, dr, r, kept: ti.template()):
         if kept.fluid + kept.walls < self.capacity:
             kept.walls += 1
-            kept.j[self.capacity - kept.walls] = j
+            self._hold(i, self.capacity - kept.walls, j, kept)
             kept.r2[self.capacity - kept.walls] = r * r
         else:
             kept.beyond += 1
@@ -374,10 +463,11 @@ class CellGrid:
                 dr = xi - pos[j]
                 body(i, j, dr, ti.sqrt(dr.norm_sqr()), acc)
         else:
+            radius = ti.static(self.keep_radius if hasattr(body, "keeps") else self.support)
             for j in range(first, last):
                 dr = xi - pos[j]
                 r2 = dr.norm_sqr()
-                if r2 < self.support**2 and j != i:
+                if r2 < radius**2 and j != i:
                     body(i, j, dr, ti.sqrt(r2), acc)
 
     @ti.func
@@ -386,11 +476,11 @@ class CellGrid:
         which only a neighbour takes (the range fits in the buffer)."""
         for j in range(first, last):
             r2 = (xi - pos[j]).norm_sqr()
-            inside = ti.cast((r2 < self.support**2) & (j != i), ti.i32)
+            inside = ti.cast((r2 < self.keep_radius**2) & (j != i), ti.i32)
             k = kept.fluid
             if ti.static(wall):
                 k = self.capacity - 1 - kept.walls
-            kept.j[k] = j
+            self._hold(i, k, j, kept)
             kept.r2[k] = r2
             if ti.static(wall):
                 kept.walls += inside

@@ -10,7 +10,7 @@ pressure and dummy velocities are extrapolated first (walls.py).
 
 import taichi as ti
 
-from .neighbors import everywhere
+from .neighbors import everywhere, vanishing
 from .particles import FLUID
 
 
@@ -26,6 +26,8 @@ class Passes:
         self.timeline, self.real, self.has_walls = timeline, real, walls is not None
         self.diffusion_power = ti.field(real, ())  # sum_i m_i (p_i / rho_i^2) D_i: delta-SPH's power
         self.movers = tuple(term for term in forces if term.moves)  # the shift, after the step
+        if self.movers and grid.listed:  # a shift renumbers the particles before the next density pass
+            raise ValueError("a term that moves particles needs a grid that keeps no neighbour lists")
         self._structs(particles.dim, particles.dtype)
 
     def _structs(self, dim, dtype):
@@ -66,6 +68,7 @@ class Passes:
             self.norm.pair(vf, r, acc)
         return vf
 
+    @vanishing
     @ti.func
     def _momentum(self, i, j, dr, r, acc: ti.template()):
         """The pair terms of fluid neighbour j."""
@@ -75,6 +78,7 @@ class Passes:
         for k in ti.static(range(len(self.forces))):
             self.forces[k].pair(i, j, dr, r, f, acc)
 
+    @vanishing
     @ti.func
     def _momentum_wall(self, i, j, dr, r, acc: ti.template()):
         """The pair terms of wall neighbour j."""
@@ -97,7 +101,7 @@ class Passes:
         rho_i = self.p.rho[i]
         acc = self.Continuity(s=0.0, v_i=self.p.vel[i], rho_i=rho_i)  # the sums start at 0
         bodies = ti.static(self.grid.by_kind(self._continuity, self._divergence))
-        self.grid.for_each_neighbor(i, self.p.pos, bodies, acc)
+        self.grid.for_each_neighbor_listed(i, self.p.pos, bodies, acc)  # the last force pass's neighbours
         d_i = 0.0 * rho_i
         for k in ti.static(range(len(self.density_terms))):
             d_i += self.density_terms[k].total(i, acc)

@@ -62,7 +62,7 @@ class Solver:
         has_f64 = backend.has_f64()
         real = ti.f64 if has_f64 else ti.f32
         self._terms(cfg, real, not has_f64)
-        self.timeline = StepClock(cfg, physics, self.grid.margin, dtype, real, not has_f64)
+        self.timeline = StepClock(cfg, physics, self.grid.step_margin, dtype, real, not has_f64)
         self.relaxation = (
             Relaxation(cfg.relaxation.interior, ChannelForce(exact_flow(cfg)), self.p, self.eos, real, self.grid.wrap)
             if physics.has("relaxation")
@@ -119,7 +119,7 @@ class Solver:
         pass's scan runs apart from its bodies (neighbors.py)."""
         kind = self.p.kind if self.physics.has("walls") else None
         return CellGrid(len(scene.pos), cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support,
-                        SKIN * cfg.h, cfg.dx, dtype, kind)  # fmt: skip
+                        SKIN * cfg.h, cfg.dx, dtype, kind, listed=not self.physics.has("shifting"))  # fmt: skip
 
     def _terms(self, cfg, real, compensated: bool) -> None:
         """The viscous terms, the walls, the density terms and the force-pass terms of the case."""
@@ -285,8 +285,10 @@ class Solver:
 
     @ti.kernel
     def _resume(self):
-        """The cell lists of restored positions (already in cell order: the permutation is the identity)."""
+        """The cell lists (and the density pass's neighbour lists) of restored positions (already in cell order:
+        the permutation is the identity)."""
         self._sort()
+        self.grid.relist(self.p.pos)
         self.timeline.dt_step[None] = 0.0
         self._end_kick()  # with dt = 0: the dt maxima only
 
