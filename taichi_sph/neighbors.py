@@ -12,9 +12,9 @@ On the CPU a heavy pair body can run apart from the scan (``for_each_neighbor_bu
 indices and squared distances of the neighbours, in a buffer on the stack (fluid ones from its front, wall ones from
 its back; each candidate is written to the next slot, which only a neighbour takes, so the scan has no branch on the
 distance: a branch that a splashing fluid makes unpredictable), and the bodies then run over them in the same order.
-A grid that ``lists`` keeps what that scan found, out to the support and twice the list's skin, for the next density
-pass (``for_each_neighbor_listed``): no particle moves farther than the skin in half a step (``step_margin``, the dt
-rule), so every pair within the support then is in the list, which is read in place of a second scan.
+A grid that ``lists`` keeps what that scan found, out to the support and the cells' margin, for the next density
+pass (``for_each_neighbor_listed``): no particle moves farther than half the margin in half a step (``step_margin``,
+the dt rule), so every pair within the support then is in the list, which is read in place of a second scan.
 """
 
 import math
@@ -97,16 +97,31 @@ class CellGrid:
         sizes a neighbour buffer (twice a lattice's neighbours within the support, and 16 more), or 0 for none;
         ``real``: the positions' float type (of the periodic images' shifts and the distances a buffer keeps);
         ``kind``: the particles' kinds, to list fluid (FLUID) and wall particles apart, or None; ``listed``: keep the
-        force pass's neighbours for the next density pass (where there is a buffer, a skin and room:
-        ``backend.LoopPolicy.listed``); only for a step that renumbers no particle between the two passes."""
+        force pass's neighbours for the next density pass, where there is a buffer, a skin and room
+        (``backend.LoopPolicy.listed``), in cells of twice the skin, so that a particle may still move by
+        ``step_margin`` (>= skin) in half a step; only for a step that renumbers no particle between the two
+        passes."""
         self.dim, self.n, self.real, self.kind = dim, n_particles, real, kind
         self.split = kind is not None
         self.serial = backend.POLICY.serial(n_particles)  # the sort's light loops
         self.support = support
         length = np.asarray(hi, float) - np.asarray(lo, float)
         self.reach = REACH
-        ncell = [cells_along(length[d], support, skin) for d in range(dim)]
         self.periodic = tuple(bool(p) for p in periodic)
+        ball = math.pi if dim == 2 else 4.0 * math.pi / 3.0
+        lattice = ball * (support / buffer_spacing) ** dim if buffer_spacing else 0.0  # neighbours on a lattice
+        self.capacity = int(2.0 * lattice) + 16
+        self.buffered = bool(buffer_spacing) and backend.POLICY.buffered(self.capacity)
+        self.listed = (
+            self.buffered
+            and listed
+            and skin > 0
+            and backend.POLICY.listed(n_particles, self.capacity)
+            and all(can_wrap(length[d], support, 2 * skin) for d in range(dim) if self.periodic[d])
+        )
+        if self.listed:  # a pair's two ends each move by up to skin
+            skin *= 2
+        ncell = [cells_along(length[d], support, skin) for d in range(dim)]
         for d in range(dim):
             if self.periodic[d] and not can_wrap(length[d], support, skin):
                 raise ValueError(
@@ -120,6 +135,9 @@ class CellGrid:
         self.length = ti.Vector(list(map(float, length)))
         self.cell_size = ti.Vector([length[d] / ncell[d] for d in range(dim)])
         self.margin = min(self.reach * length[d] / ncell[d] for d in range(dim)) - support
+        # a list holds the neighbours within the cells' reach of a sorted particle, support + margin
+        self.step_margin = 0.5 * self.margin if self.listed else self.margin  # the farthest a particle moves in dt / 2
+        self.keep_radius = support + self.margin if self.listed else support
         self.chunk = backend.chunk_length(self.num_lists)
         self.num_chunks = (self.num_lists + self.chunk - 1) // self.chunk
 
@@ -130,14 +148,6 @@ class CellGrid:
         self.slot = ti.field(ti.i32, n_particles)
         self.order = ti.field(ti.i32, n_particles)  # order[new index] = old index
         self.escaped = ti.field(ti.i32, ())  # first particle found outside a non-periodic side, or -1
-        ball = math.pi if dim == 2 else 4.0 * math.pi / 3.0
-        lattice = ball * (support / buffer_spacing) ** dim if buffer_spacing else 0.0  # neighbours on a lattice
-        self.capacity = int(2.0 * lattice) + 16
-        self.buffered = bool(buffer_spacing) and backend.POLICY.buffered(self.capacity)
-        self.listed = self.buffered and listed and skin > 0 and backend.POLICY.listed(n_particles, self.capacity)
-        skin_of_list = min(self.margin, skin)
-        self.step_margin = skin_of_list if self.listed else self.margin  # the farthest a particle moves in dt / 2
-        self.keep_radius = support + 2.0 * skin_of_list if self.listed else support  # both ends of a pair move
         if self.buffered:  # a list is the buffer of j (in the list's row of i), else the stack holds it
             held = {} if self.listed else {"j": ti.types.vector(self.capacity, ti.i32)}
             self.Buffer = ti.types.struct(

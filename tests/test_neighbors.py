@@ -15,7 +15,7 @@ class NeighborLister:
     """Every particle's neighbours, through ``for_each_neighbor`` with one body ("plain"), a body per kind of
     neighbour ("by_kind") or a fluid body alone ("fluid"), or through ``for_each_neighbor_buffered`` ("buffered":
     the scan keeps the indices and the bodies run after); ``seen`` is the kind of the body that saw each neighbour
-    (0 fluid, 1 wall; plain: 0)."""
+    (0 fluid, 1 wall; plain: 0); "listed": through the lists the last buffered traversal kept."""
 
     def __init__(self, grid: CellGrid, pos, mode: str = "plain"):
         self.grid, self.pos, self.mode = grid, pos, mode
@@ -43,6 +43,8 @@ class NeighborLister:
             acc = 0
             if ti.static(self.mode == "buffered"):
                 self.grid.for_each_neighbor_buffered(i, self.pos, (self._record, self._record_wall), acc)
+            elif ti.static(self.mode == "listed"):
+                self.grid.for_each_neighbor_listed(i, self.pos, (self._record, self._record_wall), acc)
             elif ti.static(self.mode == "by_kind"):
                 self.grid.for_each_neighbor(i, self.pos, (self._record, self._record_wall), acc)
             elif ti.static(self.mode == "fluid"):
@@ -186,6 +188,54 @@ def test_buffered_traversal_finds_the_same_neighbours_and_flags_a_crowd(taichi_c
     exact = brute_force(x, lo, hi, periodic, support)
     assert grid.capacity == 22 and grid.crowded[None] == max(len(s) for s in exact) > 22
     assert all(len(f) == min(len(s), 22) and f <= s for f, s in zip(found, exact))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("periodic", [False, True])
+def test_the_lists_of_a_buffered_traversal_hold_after_moves_within_the_step_margin(taichi_cpu, dim, periodic):
+    """The force pass keeps its neighbours for the next density pass, which searches them at positions moved by up
+    to ``step_margin`` each (unwrapped: on a periodic axis up to it outside the box): the sets at the moved
+    positions are the brute-force ones, each neighbour through the body of its kind; moves of 3 step margins lose
+    pairs."""
+    rng = np.random.default_rng(21 + dim)
+    n, support = (900, 0.13) if dim == 2 else (1500, 0.15)
+    lo, hi = np.zeros(dim), np.array([1.0, 0.8, 0.6][:dim])
+    flags = [periodic] * dim
+    inset = 0.0 if periodic else 0.05
+    x = lo + inset + rng.random((n, dim)) * (hi - lo - 2 * inset)
+    kinds = (rng.random(n) < 0.3).astype(int)
+    pos = ti.Vector.field(dim, ti.f64, n)
+    kind = ti.field(ti.i8, n)
+    spacing = support / (5 if dim == 2 else 3)  # a buffer that holds the neighbours out to the skin
+    grid = CellGrid(n, dim, lo, hi, flags, support, 0.1 * support, spacing, ti.f64, kind, listed=True)
+    lister = NeighborLister(grid, pos, "buffered")
+    kind.from_numpy(kinds.astype(np.int8))
+    pos.from_numpy(x)
+    lister.build()
+    order = grid.order.to_numpy()
+    assert grid.listed and grid.step_margin >= 0.1 * support
+    step = rng.normal(size=(n, dim))
+    step /= np.linalg.norm(step, axis=1, keepdims=True)
+    for moves, exact in ((0.999, True), (3.0, False)):
+        kind.from_numpy(kinds[order].astype(np.int8))
+        pos.from_numpy(x[order])
+        lister.mode = "buffered"
+        lister.list_all()  # keeps the lists of x
+        assert grid.crowded[None] == 0
+        moved = x + moves * grid.step_margin * step
+        pos.from_numpy(moved[order])
+        listed = NeighborLister(grid, pos, "listed")
+        listed.list_all()
+        count, ids, seen = listed.count.to_numpy(), listed.ids.to_numpy(), listed.seen.to_numpy()
+        found = [None] * n
+        for new in range(n):
+            found[order[new]] = {int(order[j]) for j in ids[new, : count[new]]}
+            assert np.array_equal(seen[new, : count[new]], kinds[order[ids[new, : count[new]]]])
+        expected = brute_force(moved, lo, hi, flags, support)
+        lost = sum(len(e - f) for f, e in zip(found, expected))
+        extra = sum(len(f - e) for f, e in zip(found, expected))
+        assert (lost == 0 and extra == 0) == exact, (moves, lost, extra)
+    assert not periodic or np.any((moved < lo) | (moved >= hi))
 
 
 @ti.data_oriented
