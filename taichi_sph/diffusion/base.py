@@ -47,6 +47,7 @@ class Term(Held):
     ``pair(i, j, r_ij, |r_ij|, vf, acc)``: adds fluid neighbour j's part;  ``total(i, acc)``: D_i.
     Force pass (the positions the next step starts from), for a term that needs a field of the last state:
     ``force_accumulator()``, ``force_pair(i, j, r_ij, vf, acc)`` (fluid neighbours), ``force_store(i, acc)``;
+    both pair functions add nothing beyond the support or at r_ij = 0 (``neighbors.everywhere``, ``vanishing``);
     ``carried``: (name, per-particle field) pairs it keeps from one step to the next (reordered with the particles,
     saved in snapshots).
     """

@@ -46,7 +46,9 @@ class Term:
     members each term adds (``accumulator()``: name -> type, each starting at 0, or as ``start`` sets it).
     ``factors(i, inv_rho)``: per particle, once before the pass (all particles, inv_rho = 1 / rho_i);
     ``start(i, acc)``; ``pair(i, j, r_ij, |r_ij|, f, acc)``: fluid neighbour j, f = F(|r_ij|) (grad_i W_ij = -r_ij f);
-    ``wall_pair``: the same for wall neighbour j (default: ``pair``);
+    ``wall_pair``: the same for wall neighbour j (default: ``pair``); both add nothing beyond the support (a
+    factor f, or a cutoff within the support): on the CPU the pass may call them for neighbours up to the cells'
+    margin beyond it (the lists it keeps for the next density pass, ``neighbors.py``; ``tests/test_loop_policy.py``);
     ``acceleration(i, t, acc, a)``: returns a plus the term's part of a_i (t: the time of the pass, t^(n+1));
     ``store(i, acc)``: keeps what a later phase reads;
     ``reset()`` and ``gather(i, acc)``: the term's sums over fluid particles, zeroed before the pass and added to

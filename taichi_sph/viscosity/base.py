@@ -99,7 +99,8 @@ class Term(Held):
     """The device side of a viscous term; its ``ti.func``s are fused into the solver's passes at compile time.
 
     ``pair(i, j, r_ij, |r_ij|, f, v_ij)``: the viscous acceleration of fluid particle i due to fluid particle j,
-    with f = F(|r_ij|) of the smoothing kernel (grad_i W_ij = -r_ij f, computed once per pair).
+    with f = F(|r_ij|) of the smoothing kernel (grad_i W_ij = -r_ij f, computed once per pair); zero beyond the
+    support, where f is (the force pass may call it there: ``forces/base.py``).
     ``wall_pair``: the same due to wall particle j, v_ij = v_i - the wall's dummy velocity (default: ``pair``);
     at no-slip walls always, at free-slip walls where ``at_free_slip_walls`` (their dummy velocity mirrors the
     normal component only, ``walls.py``).
