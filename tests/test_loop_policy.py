@@ -26,9 +26,9 @@ def solver_of(case, sets, branchless, monkeypatch):
     return make_solver(load_case(CASES / case, ["precision=f64"] + sets))[1]
 
 
-def agree(case, sets, monkeypatch, steps=10, rate="drho"):
-    """max |rate| of the branchless scans less the branching ones, over max |rate|, at a state in motion (rate:
-    drho or acc)."""
+def disagree(case, sets, monkeypatch, steps=10) -> dict:
+    """Of drho and acc, max |rate| of the branchless scans less the branching ones over max |rate|, at a state in
+    motion."""
     solver = solver_of(case, sets, True, monkeypatch)
     for _ in range(steps):
         solver.step()
@@ -39,7 +39,7 @@ def agree(case, sets, monkeypatch, steps=10, rate="drho"):
     solver.restore(state)
     solver.rates()
     branching = solver.arrays()
-    return max(np.abs(branchless[k] - branching[k]).max() / np.abs(branching[k]).max() for k in ("drho", rate))
+    return {k: np.abs(branchless[k] - branching[k]).max() / np.abs(branching[k]).max() for k in ("drho", "acc")}
 
 
 TERMS = [name for name, module in diffusion.REGISTRY.items() if module.Model is not None]
@@ -64,13 +64,13 @@ def test_every_density_term_vanishes_where_the_scan_does_not_look(k, monkeypatch
     shifts, so scans), so that both scans and the lists are covered."""
     case, sets = SCENES[k % len(SCENES)]
     more = ON_DENSITY_RUNS[k // len(SCENES)] if k % len(SCENES) == 0 else []
-    assert agree(case, sets + more + [f"density_diffusion.type={TERMS[k]}"], monkeypatch, rate="acc") < 1e-12
+    assert max(disagree(case, sets + more + [f"density_diffusion.type={TERMS[k]}"], monkeypatch).values()) < 1e-12
 
 
 @pytest.mark.parametrize("name", list(FORCES)[len(ON_DENSITY_RUNS) :])
 def test_every_force_term_vanishes_beyond_the_support(name, monkeypatch):
     """The force terms the density terms' wall runs leave out, with the case's own density term."""
-    assert agree(SCENES[0][0], SCENES[0][1] + FORCES[name], monkeypatch, rate="acc") < 1e-12
+    assert max(disagree(SCENES[0][0], SCENES[0][1] + FORCES[name], monkeypatch).values()) < 1e-12
 
 
 @ti.data_oriented
@@ -104,8 +104,13 @@ class LeakyForce(ForceTerm):
         acc.a += self.p.vol[j] * dr
 
 
-def test_a_term_that_breaks_the_rule_is_caught(monkeypatch):
+@pytest.mark.parametrize("scene", range(len(SCENES)), ids=["lists", "scans"])
+def test_a_term_that_breaks_the_rule_is_caught(scene, monkeypatch):
+    """A leaky term of each pass in one run, each seen in its own rate (with dt = 0 the force pass does not read the
+    density rate, nor the density pass the acceleration): on the wall case, whose lists both passes read beyond the
+    support, both; on the periodic one, which shifts and so scans (the force pass only its neighbours), drho's."""
     monkeypatch.setitem(diffusion.REGISTRY, "leaky", types.SimpleNamespace(ROW=Row("", ""), Model=Leaky))
-    assert agree("dam_break.yaml", ["params.a_over_dx=8", "density_diffusion.type=leaky"], monkeypatch) > 1e-9
     monkeypatch.setattr(forces, "TERMS", forces.TERMS + (types.SimpleNamespace(make=LeakyForce),))
-    assert agree("dam_break.yaml", ["params.a_over_dx=8"], monkeypatch, rate="acc") > 1e-9
+    case, sets = SCENES[scene]
+    found = disagree(case, sets + ["density_diffusion.type=leaky"], monkeypatch)
+    assert found["drho"] > 1e-9 and (found["acc"] > 1e-9) == (scene == 0), found
