@@ -3,9 +3,10 @@
     continuity (at x^(n+1/2)):  drho_i/dt = rho_i sum_j V_j v_ij . grad_i W_ij + D_i   (D_i: diffusion/)
     forces (at x^(n+1)):        dv_i/dt = sum of the force-pass terms (forces/)
 
-Each pass scans the neighbours once, with the pair bodies of every term fused into the scan; fluid and wall
-neighbours run through their own bodies where the scene has walls (the grid lists them apart). The wall particles'
-pressure and dummy velocities are extrapolated first (walls.py).
+Each pass visits the neighbours once, with the pair bodies of every term fused into the traversal; fluid and wall
+neighbours run through their own bodies where the scene has walls (the grid lists them apart). The force pass scans
+the cells; the continuity pass reads the neighbours it kept where the grid lists them (on the CPU, no shift:
+neighbors.py), else scans too. The wall particles' pressure and dummy velocities are extrapolated first (walls.py).
 """
 
 import taichi as ti

@@ -116,7 +116,8 @@ class Solver:
 
     def _grid(self, cfg, scene, dtype) -> CellGrid:
         """With walls, fluid and wall particles are listed apart (each pair body runs over its own kind); the force
-        pass's scan runs apart from its bodies (neighbors.py)."""
+        pass's scan runs apart from its bodies and, where no shift renumbers the particles between them, keeps the
+        neighbours for the next density pass (neighbors.py)."""
         kind = self.p.kind if self.physics.has("walls") else None
         return CellGrid(len(scene.pos), cfg.dim, scene.lo, scene.hi, scene.periodic, self.kernel.support,
                         SKIN * cfg.h, cfg.dx, dtype, kind, listed=not self.physics.has("shifting"))  # fmt: skip
