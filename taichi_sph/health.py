@@ -84,9 +84,10 @@ class Health:
             return f"particle {k} left the domain [{lo}, {hi}] at position {pos[k]} (t = {t:.6g})"
         if flags["crowded"] > 0:
             return (
-                f"a particle had {flags['crowded']} neighbours within the kernel support, more than the "
-                f"force pass's buffer holds ({self.grid.capacity}: twice a lattice's, and 16): the fluid is "
-                f"compressed twice over (t = {t:.6g})"
+                f"a particle had {flags['crowded']} neighbours within the kernel support"
+                f"{' and the skin its lists keep' if self.grid.listed else ''}, more than the force pass's buffer "
+                f"holds ({self.grid.capacity}: twice a lattice's within the support, and 16): the fluid is "
+                f"compressed {'nearly ' if self.grid.listed else ''}twice over (t = {t:.6g})"
             )
         return None
 

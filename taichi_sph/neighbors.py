@@ -121,6 +121,7 @@ class CellGrid:
         )
         if self.listed:  # a pair's two ends each move by up to skin
             skin *= 2
+        self.cell_skin = skin  # the cells' room beyond the support
         ncell = [cells_along(length[d], support, skin) for d in range(dim)]
         for d in range(dim):
             if self.periodic[d] and not can_wrap(length[d], support, skin):

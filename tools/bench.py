@@ -45,7 +45,7 @@ from taichi_sph import output  # noqa: E402
 from taichi_sph.backend import ARCHS  # noqa: E402
 from taichi_sph.fields import reachable_fields  # noqa: E402
 from taichi_sph.machine import machine  # noqa: E402
-from taichi_sph.neighbors import SKIN, CellGrid  # noqa: E402
+from taichi_sph.neighbors import CellGrid  # noqa: E402
 from taichi_sph.solver import make as make_solver  # noqa: E402
 from taichi_sph.visuals import color_values, renderer_for  # noqa: E402
 
@@ -93,7 +93,7 @@ class BareLoop:
         if together:
             g = solver.grid
             self.grid = CellGrid(
-                g.n, g.dim, solver.domain[0], solver.domain[1], g.periodic, g.support, SKIN * solver.h, 0.0, g.real
+                g.n, g.dim, solver.domain[0], solver.domain[1], g.periodic, g.support, g.cell_skin, 0.0, g.real
             )
             self.pos = ti.Vector.field(g.dim, solver.p.dtype, g.n)
             self._sort()
