@@ -331,7 +331,7 @@ class CellGrid:
 
     @ti.func
     def _kept_pair(self, body: ti.template(), i, j, xi, pos: ti.template(), r2, acc: ti.template()):
-        """A kept neighbour's body: a list keeps a skin beyond the support for the density pass, which a body
+        """A kept or listed neighbour's body (r2 = |r_ij|^2): a list keeps a skin beyond the support, which a body
         marked ``vanishing`` may see (it adds nothing there) and any other body does not."""
         if ti.static(not self.listed or backend.POLICY.vanishing(body)):
             body(i, j, self.separation(xi, pos[j]), ti.sqrt(r2), acc)
@@ -347,22 +347,15 @@ class CellGrid:
             xi = pos[i]
             fluid = ti.static(_fluid_body(bodies))
             for k in range(self.listed_fluid[i]):
-                self._listed_pair(fluid, i, self.listed_j[i, k], xi, pos, acc)
+                j = self.listed_j[i, k]
+                self._kept_pair(fluid, i, j, xi, pos, self.separation(xi, pos[j]).norm_sqr(), acc)
             if ti.static(self.split):
                 if ti.static(1 in _given(bodies)):
                     for k in range(self.capacity - self.listed_walls[i], self.capacity):
-                        self._listed_pair(bodies[1], i, self.listed_j[i, k], xi, pos, acc)
+                        j = self.listed_j[i, k]
+                        self._kept_pair(bodies[1], i, j, xi, pos, self.separation(xi, pos[j]).norm_sqr(), acc)
         else:
             self.around(i, pos[i], pos, bodies, acc)
-
-    @ti.func
-    def _listed_pair(self, body: ti.template(), i, j, xi, pos: ti.template(), acc: ti.template()):
-        dr = self.separation(xi, pos[j])
-        r2 = dr.norm_sqr()
-        if ti.static(backend.POLICY.vanishing(body)):
-            body(i, j, dr, ti.sqrt(r2), acc)
-        elif r2 < self.support**2:
-            body(i, j, dr, ti.sqrt(r2), acc)
 
     @ti.func
     def relist(self, pos: ti.template()):
