@@ -216,10 +216,9 @@ def test_the_lists_of_a_buffered_traversal_hold_after_moves_within_the_step_marg
     assert grid.listed and grid.step_margin >= 0.1 * support
     step = rng.normal(size=(n, dim))
     step /= np.linalg.norm(step, axis=1, keepdims=True)
+    kind.from_numpy(kinds[order].astype(np.int8))  # the sorted particles' kinds
     for moves, exact in ((0.999, True), (3.0, False)):
-        kind.from_numpy(kinds[order].astype(np.int8))
         pos.from_numpy(x[order])
-        lister.mode = "buffered"
         lister.list_all()  # keeps the lists of x
         assert grid.crowded[None] == 0
         moved = x + moves * grid.step_margin * step
@@ -235,7 +234,7 @@ def test_the_lists_of_a_buffered_traversal_hold_after_moves_within_the_step_marg
         lost = sum(len(e - f) for f, e in zip(found, expected))
         extra = sum(len(f - e) for f, e in zip(found, expected))
         assert (lost == 0 and extra == 0) == exact, (moves, lost, extra)
-    assert not periodic or np.any((moved < lo) | (moved >= hi))
+        assert not periodic or np.any((moved < lo) | (moved >= hi))  # some sit across a periodic side
 
 
 @ti.data_oriented
