@@ -295,10 +295,12 @@ class CellGrid:
             xi = pos[i]
             fluid = ti.static(_fluid_body(bodies))
             for k in range(kept.fluid):
-                self._kept_pair(fluid, i, self._held(i, k, kept), xi, pos, kept.r2[k], acc)
+                j = self._held(i, k, kept)
+                self._kept_pair(fluid, i, j, self.separation(xi, pos[j]), kept.r2[k], acc)
             if ti.static(self.split):
                 for k in range(self.capacity - kept.walls, self.capacity):
-                    self._kept_pair(bodies[1], i, self._held(i, k, kept), xi, pos, kept.r2[k], acc)
+                    j = self._held(i, k, kept)
+                    self._kept_pair(bodies[1], i, j, self.separation(xi, pos[j]), kept.r2[k], acc)
         else:
             self.around(i, pos[i], pos, bodies, acc)
 
@@ -330,13 +332,13 @@ class CellGrid:
         return j
 
     @ti.func
-    def _kept_pair(self, body: ti.template(), i, j, xi, pos: ti.template(), r2, acc: ti.template()):
+    def _kept_pair(self, body: ti.template(), i, j, dr, r2, acc: ti.template()):
         """A kept or listed neighbour's body (r2 = |r_ij|^2): a list keeps a skin beyond the support, which a body
         marked ``vanishing`` may see (it adds nothing there) and any other body does not."""
         if ti.static(not self.listed or backend.POLICY.vanishing(body)):
-            body(i, j, self.separation(xi, pos[j]), ti.sqrt(r2), acc)
+            body(i, j, dr, ti.sqrt(r2), acc)
         elif r2 < self.support**2:
-            body(i, j, self.separation(xi, pos[j]), ti.sqrt(r2), acc)
+            body(i, j, dr, ti.sqrt(r2), acc)
 
     @ti.func
     def for_each_neighbor_listed(self, i, pos: ti.template(), bodies: ti.template(), acc: ti.template()):
@@ -348,12 +350,14 @@ class CellGrid:
             fluid = ti.static(_fluid_body(bodies))
             for k in range(self.listed_fluid[i]):
                 j = self.listed_j[i, k]
-                self._kept_pair(fluid, i, j, xi, pos, self.separation(xi, pos[j]).norm_sqr(), acc)
+                dr = self.separation(xi, pos[j])
+                self._kept_pair(fluid, i, j, dr, dr.norm_sqr(), acc)
             if ti.static(self.split):
                 if ti.static(1 in _given(bodies)):
                     for k in range(self.capacity - self.listed_walls[i], self.capacity):
                         j = self.listed_j[i, k]
-                        self._kept_pair(bodies[1], i, j, xi, pos, self.separation(xi, pos[j]).norm_sqr(), acc)
+                        dr = self.separation(xi, pos[j])
+                        self._kept_pair(bodies[1], i, j, dr, dr.norm_sqr(), acc)
         else:
             self.around(i, pos[i], pos, bodies, acc)
 

@@ -74,13 +74,19 @@ def cell_list_neighbors(
     assert sorted(order) == list(range(n))  # a permutation
     pos.from_numpy((x if moved is None else moved)[order])
     lister.list_all()
+    return recorded_sets(lister, order, None if mode == "plain" else kinds), order, grid
+
+
+def recorded_sets(lister, order, kinds=None):
+    """The sets a lister recorded, in the particles' first numbering (``order``: new index -> old); with ``kinds``,
+    each neighbour must have been seen by the body of its kind."""
     count, ids, seen = lister.count.to_numpy(), lister.ids.to_numpy(), lister.seen.to_numpy()
-    sets = [None] * n
-    for new in range(n):
+    sets = [None] * len(order)
+    for new in range(len(order)):
         sets[order[new]] = {int(order[j]) for j in ids[new, : count[new]]}
-        if mode != "plain":
+        if kinds is not None:
             assert np.array_equal(seen[new, : count[new]], kinds[order[ids[new, : count[new]]]])
-    return sets, order, grid
+    return sets
 
 
 def brute_force(x, lo, hi, periodic, support):
@@ -225,11 +231,7 @@ def test_the_lists_of_a_buffered_traversal_hold_after_moves_within_the_step_marg
         pos.from_numpy(moved[order])
         listed = NeighborLister(grid, pos, "listed")
         listed.list_all()
-        count, ids, seen = listed.count.to_numpy(), listed.ids.to_numpy(), listed.seen.to_numpy()
-        found = [None] * n
-        for new in range(n):
-            found[order[new]] = {int(order[j]) for j in ids[new, : count[new]]}
-            assert np.array_equal(seen[new, : count[new]], kinds[order[ids[new, : count[new]]]])
+        found = recorded_sets(listed, order, kinds)
         expected = brute_force(moved, lo, hi, flags, support)
         lost = sum(len(e - f) for f, e in zip(found, expected))
         extra = sum(len(f - e) for f, e in zip(found, expected))
